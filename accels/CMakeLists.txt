@@ -1,0 +1,6 @@
+add_library(accels STATIC
+  spec.cpp
+  registry.cpp
+)
+target_include_directories(accels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(accels PUBLIC TBB::tbb)

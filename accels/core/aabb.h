@@ -1,0 +1,86 @@
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/ray.h"
+#include "core/vec.h"
+
+namespace raybench {
+
+template <class T>
+struct AABBT {
+    Vec3<T> lo{std::numeric_limits<T>::infinity(), std::numeric_limits<T>::infinity(),
+               std::numeric_limits<T>::infinity()};
+    Vec3<T> hi{-std::numeric_limits<T>::infinity(), -std::numeric_limits<T>::infinity(),
+               -std::numeric_limits<T>::infinity()};
+
+    static constexpr AABBT empty() { return {}; }
+    bool is_empty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
+
+    void extend(const Vec3<T>& p) { lo = min(lo, p); hi = max(hi, p); }
+    void extend(const AABBT& b) { lo = min(lo, b.lo); hi = max(hi, b.hi); }
+    Vec3<T> extent() const { return hi - lo; }
+    Vec3<T> center() const { return (lo + hi) * T(0.5); }
+    T diagonal() const { return is_empty() ? T(0) : length(extent()); }
+    /// Half the surface area: the SAH only ever uses ratios of areas.
+    T half_area() const {
+        if (is_empty()) return T(0);
+        const Vec3<T> e = extent();
+        return e.x * e.y + e.y * e.z + e.z * e.x;
+    }
+};
+
+using AABB = AABBT<float>;
+
+/// `gamma(n)` of Higham, as used by pbrt: a bound on the relative error of n
+/// floating-point operations, n * eps / (1 - n * eps) with eps = 2^-24.
+constexpr float gamma_bound(int n) {
+    constexpr float eps = std::numeric_limits<float>::epsilon() * 0.5f;
+    return (float(n) * eps) / (1 - float(n) * eps);
+}
+
+/// What a box traversal needs of a ray, computed once per ray.
+///
+/// `inv_dir` is 1/d: a direction component of +0 or -0 gives +inf or -inf, so
+/// the slab distances of that axis become +-inf and the ray is inside the slab
+/// exactly when its origin is. When the origin lies exactly on the slab plane
+/// the product is 0 * inf = NaN; `slab_intersect` is written so that NaN never
+/// tightens the interval (the ray then lies in the boundary plane and counts as
+/// inside, which is the conservative answer).
+struct BoxRay {
+    Vec3f org;
+    Vec3f inv_dir;
+    explicit BoxRay(const Ray& r) : org(r.org), inv_dir{1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z} {}
+};
+
+/// Ordered max/min that ignore a NaN in their second argument (x86 minss/maxss
+/// return the second operand when either is NaN; written this way the compiler
+/// maps them to single instructions).
+inline float max_ignoring_nan(float a, float b) { return b > a ? b : a; }
+inline float min_ignoring_nan(float a, float b) { return b < a ? b : a; }
+
+/// Slab test (Kay & Kajiya). Returns whether [tnear, tfar] of the ray through
+/// `box`, clipped to [tmin, tmax], is non-empty, and writes tnear.
+///
+/// With `Robust`, tfar is scaled by 1 + 2 gamma(3) as in Ize 2013, "Robust BVH
+/// Ray Traversal": it bounds the rounding of the subtraction and the
+/// multiplication, so a ray that truly crosses the box is never culled by a
+/// rounding error in the slab distances (which plain float slabs do at grazing
+/// angles and on shared faces).
+template <bool Robust>
+inline bool slab_intersect(const BoxRay& r, const AABB& box, float tmin, float tmax, float& tnear) {
+    float t0 = tmin, t1 = tmax;
+    for (int a = 0; a < 3; ++a) {
+        float tn = (box.lo[a] - r.org[a]) * r.inv_dir[a];
+        float tf = (box.hi[a] - r.org[a]) * r.inv_dir[a];
+        if (r.inv_dir[a] < 0) std::swap(tn, tf);
+        if constexpr (Robust) tf *= 1 + 2 * gamma_bound(3);
+        t0 = max_ignoring_nan(t0, tn);
+        t1 = min_ignoring_nan(t1, tf);
+    }
+    tnear = t0;
+    return t0 <= t1;
+}
+
+}  // namespace raybench

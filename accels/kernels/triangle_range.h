@@ -1,0 +1,47 @@
+#pragma once
+// Testing a contiguous run of triangles against one ray: the leaf loop that
+// brute force, grid cells, kd-tree and BVH leaves all share.
+#include <cstdint>
+
+#include "core/hit.h"
+#include "core/mesh.h"
+
+namespace raybench {
+
+/// Triangles stored in the order a structure visits them, each with the index
+/// it has in the mesh (which is what a hit reports and ties are broken on).
+struct TriangleRange {
+    const Triangle* tris;
+    const std::uint32_t* prims;
+    std::uint32_t count;
+};
+
+/// Updates `best` with any hit in [tmin, best.t] that is closer by
+/// `is_closer`; returns whether it did.
+template <class Kernel, class Count>
+inline bool closest_in(const typename Kernel::RayData& ray, TriangleRange range, float tmin, Hit& best, Count& count) {
+    bool found = false;
+    for (std::uint32_t i = 0; i < range.count; ++i) {
+        count.triangle();
+        TriangleHit h;
+        if (Kernel::intersect(ray, range.tris[i], tmin, best.t, h) &&
+            is_closer(h.t, std::int32_t(range.prims[i]), best)) {
+            best = {h.t, std::int32_t(range.prims[i]), h.u, h.v};
+            found = true;
+        }
+    }
+    return found;
+}
+
+/// Whether any triangle of the run is hit in [tmin, tmax].
+template <class Kernel, class Count>
+inline bool any_in(const typename Kernel::RayData& ray, TriangleRange range, float tmin, float tmax, Count& count) {
+    for (std::uint32_t i = 0; i < range.count; ++i) {
+        count.triangle();
+        TriangleHit h;
+        if (Kernel::intersect(ray, range.tris[i], tmin, tmax, h)) return true;
+    }
+    return false;
+}
+
+}  // namespace raybench

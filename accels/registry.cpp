@@ -1,0 +1,49 @@
+// The table of every structure raybench knows, and the one place a spec turns
+// into a built accelerator.
+#include <chrono>
+
+#include "accelerator.h"
+#include "brute.h"
+#include "spec.h"
+#include "traced.h"
+
+namespace raybench {
+namespace {
+
+/// Builds `Structure<Kernel>(mesh, spec)` for the spec's kernel.
+template <template <class> class Structure>
+AcceleratorFactory kernel_templated() {
+    return [](const Spec& spec, const Mesh& mesh, const BuildOptions&) {
+        return with_kernel(spec.kernel(), [&]<class Kernel>() -> std::unique_ptr<Accelerator> {
+            return std::make_unique<Traced<Structure<Kernel>>>(mesh, spec);
+        });
+    };
+}
+
+}  // namespace
+
+const std::vector<AcceleratorInfo>& accelerator_registry() {
+    static const std::vector<AcceleratorInfo> registry = {
+        {"brute", "every triangle against every ray (the baseline)", {kernel_param()}, kernel_templated<BruteForce>()},
+    };
+    return registry;
+}
+
+std::unique_ptr<Accelerator> make_accelerator(const std::string& text, const Mesh& mesh,
+                                              const BuildOptions& options) {
+    const Spec spec = parse_spec(text);
+    for (const AcceleratorInfo& info : accelerator_registry()) {
+        if (info.name != spec.name()) continue;
+        const auto start = std::chrono::steady_clock::now();
+        std::unique_ptr<Accelerator> accel = info.make(spec, mesh, options);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        // A structure that times its own build (Embree: without the geometry
+        // upload) keeps its figure; otherwise the whole construction counts.
+        if (accel->stats_.build_seconds == 0) accel->stats_.build_seconds = seconds;
+        accel->spec_ = spec.canonical();
+        return accel;
+    }
+    throw SpecError("unknown accelerator '" + spec.name() + "'");  // unreachable: parse_spec checked it
+}
+
+}  // namespace raybench

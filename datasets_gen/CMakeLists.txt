@@ -1,0 +1,8 @@
+add_library(datasets_gen STATIC
+  mesh_io.cpp
+  rays/ray_io.cpp
+  generators/registry.cpp
+  rays/registry.cpp
+)
+target_include_directories(datasets_gen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(datasets_gen PUBLIC accels PRIVATE OpenMeshCore)

@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# raybench_test(NAME source.cpp ...): one GoogleTest executable, its cases
+# registered with ctest one by one.
+function(raybench_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE raybench_harness GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT "RAYBENCH_BIN=$<TARGET_FILE:raybench>")
+endfunction()
+
+raybench_test(test_kernels unit/test_kernels.cpp)
+raybench_test(test_spec unit/test_spec.cpp)
+raybench_test(test_accelerators unit/test_accelerators.cpp)
+raybench_test(test_mesh_io unit/test_mesh_io.cpp)
+raybench_test(test_ray_io unit/test_ray_io.cpp)
+raybench_test(test_generators unit/test_generators.cpp)
