@@ -14,6 +14,13 @@ option(RAYBENCH_NATIVE "Optimise for the building machine's CPU (-march=native)"
 option(RAYBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra)
+# No fused multiply-add contraction: with -march=native GCC would otherwise
+# fuse `a*b - c*d` into fma(a, b, -c*d), which rounds the two products
+# differently, so the watertight kernel's edge function of a shared edge is
+# no longer exactly antisymmetric between its two triangles and rays leak
+# through (measured: 30 of 999 rays through a shared edge). Every kernel's
+# arithmetic is then exactly what its source says.
+add_compile_options(-ffp-contract=off)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(RAYBENCH_NATIVE)
   add_compile_options(-march=native)
