@@ -69,7 +69,7 @@ inline float min_ignoring_nan(float a, float b) { return b < a ? b : a; }
 /// rounding error in the slab distances (which plain float slabs do at grazing
 /// angles and on shared faces).
 template <bool Robust>
-inline bool slab_intersect(const BoxRay& r, const AABB& box, float tmin, float tmax, float& tnear) {
+inline bool slab_intersect(const BoxRay& r, const AABB& box, float tmin, float tmax, float& tnear, float& tfar) {
     float t0 = tmin, t1 = tmax;
     for (int a = 0; a < 3; ++a) {
         float tn = (box.lo[a] - r.org[a]) * r.inv_dir[a];
@@ -80,7 +80,15 @@ inline bool slab_intersect(const BoxRay& r, const AABB& box, float tmin, float t
         t1 = min_ignoring_nan(t1, tf);
     }
     tnear = t0;
+    tfar = t1;
     return t0 <= t1;
+}
+
+/// The same, for callers that need only the entry distance.
+template <bool Robust>
+inline bool slab_intersect(const BoxRay& r, const AABB& box, float tmin, float tmax, float& tnear) {
+    float tfar;
+    return slab_intersect<Robust>(r, box, tmin, tmax, tnear, tfar);
 }
 
 }  // namespace raybench
