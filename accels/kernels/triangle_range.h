@@ -5,6 +5,7 @@
 
 #include "core/hit.h"
 #include "core/mesh.h"
+#include "kernels/triangle_hit.h"
 
 namespace raybench {
 
