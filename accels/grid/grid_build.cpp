@@ -1,0 +1,209 @@
+// Construction of the uniform grid: the cell layout (a fixed resolution or
+// Cleary et al.'s density rule) and the cell contents, in two passes over the
+// triangles as in Lagae & Dutré 2008.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "grid/grid_cells.h"
+#include "grid/triangle_box_overlap.h"
+
+namespace raybench {
+
+std::vector<ParamInfo> grid_param_info() {
+    return {
+        {"res", "auto",
+         "cells along the longest axis of the bounds (the other axes in proportion, rounded up), or auto: "
+         "lambda * triangles cells in the bounds' volume (Cleary et al.)",
+         {"auto"}, ParamInfo::Number::integer, 1, 4096},
+        {"lambda", "4", "cells per triangle for res=auto", {}, ParamInfo::Number::real, 0.001, 1000},
+        {"insert", "sat",
+         "sat = a triangle goes into the cells it overlaps (exact separating-axis test), bbox = into every cell "
+         "its bounding box overlaps",
+         {"sat", "bbox"}},
+        kernel_param(),
+    };
+}
+
+GridParams grid_params(const Spec& spec) {
+    GridParams p;
+    p.res = spec.get("res") == "auto" ? 0 : spec.get_int("res");
+    p.lambda = spec.get_real("lambda");
+    p.insert = spec.get("insert") == "bbox" ? GridInsert::bbox : GridInsert::sat;
+    return p;
+}
+
+namespace {
+
+/// The cell side of Cleary et al.'s rule: `cells` cubes of side s fill the
+/// bounds, s = cbrt(volume / cells). An axis thinner than s (a flat or almost
+/// flat mesh) gets one cell, and the cells are spread over the other axes
+/// instead: s = sqrt(area / cells), or the length itself when only one axis
+/// is left. Marks those axes in `thin`; returns 0 when every axis is thin.
+double density_side(const Vec3d& extent, double cells, std::array<bool, 3>& thin) {
+    for (int a = 0; a < 3; ++a) thin[a] = extent[a] == 0;
+    for (;;) {
+        double measure = 1;
+        int dims = 0;
+        for (int a = 0; a < 3; ++a)
+            if (!thin[a]) measure *= extent[a], ++dims;
+        if (dims == 0) return 0;
+        const double side = std::pow(measure / cells, 1.0 / dims);
+        // Dropping an axis thinner than s makes s grow, so repeat until no
+        // remaining axis is thinner (at most three rounds).
+        bool changed = false;
+        for (int a = 0; a < 3; ++a)
+            if (!thin[a] && extent[a] < side) thin[a] = true, changed = true;
+        if (!changed) return side;
+    }
+}
+
+}  // namespace
+
+GridLayout grid_layout(const AABB& bounds, std::size_t triangles, const GridParams& params) {
+    GridLayout g;
+    if (bounds.is_empty()) {
+        g.bounds = {{0, 0, 0}, {0, 0, 0}};
+        return g;
+    }
+    g.bounds = bounds;
+    const Vec3d extent(bounds.extent());
+    double n[3];
+    if (params.res > 0) {
+        const double longest = max_component(extent);
+        for (int a = 0; a < 3; ++a)
+            n[a] = longest == 0 ? 1 : std::max(1.0, std::ceil(double(params.res) * extent[a] / longest));
+    } else {
+        std::array<bool, 3> thin;
+        const double side = density_side(extent, params.lambda * double(std::max<std::size_t>(triangles, 1)), thin);
+        for (int a = 0; a < 3; ++a) n[a] = thin[a] ? 1 : std::max(1.0, std::ceil(extent[a] / side));
+    }
+    if (n[0] * n[1] * n[2] > double(max_grid_cells)) {
+        std::ostringstream msg;
+        msg << "grid: res=" << (params.res > 0 ? std::to_string(params.res) : "auto");
+        if (params.res == 0) msg << " with lambda=" << params.lambda << " over " << triangles << " triangles";
+        msg << " gives " << n[0] << " x " << n[1] << " x " << n[2] << " cells, more than the limit of "
+            << max_grid_cells << "; use a smaller " << (params.res > 0 ? "'res'" : "'lambda' or a fixed 'res'");
+        throw SpecError(msg.str());
+    }
+    for (int a = 0; a < 3; ++a) {
+        g.cells[a] = std::uint32_t(n[a]);
+        g.cell_size[a] = float(extent[a] / n[a]);
+        g.inv_cell_size[a] = g.cell_size[a] > 0 ? 1.0f / g.cell_size[a] : 0.0f;
+    }
+    return g;
+}
+
+namespace {
+
+/// Decides which cells a triangle goes into.
+///
+/// Every cell is enlarged by `margin` on all sides before the test. The
+/// traversal decides in float which cell a point of the ray is in (the
+/// boundary crossings lo + k * size and the ray's t there are rounded), and a
+/// hit only ends the walk once the cell it was found in is known to contain
+/// it. A triangle that touches a cell only within rounding distance of its
+/// boundary must therefore be in both neighbours: left out of the one the
+/// traversal rounds the hit into, it is a leak. The margin is 2^-18 of the
+/// largest coordinate (32 float ulps: far more than the few ulps the
+/// traversal's arithmetic can be off by) plus 2^-16 of a cell, and costs a
+/// reference only for triangles that come that close to a boundary.
+class CellAssigner {
+public:
+    CellAssigner(const GridLayout& g, GridInsert insert) : g_(g), insert_(insert) {
+        const Vec3d lo(g.bounds.lo), hi(g.bounds.hi);
+        const double magnitude = max_component(max(abs(lo), abs(hi)));
+        margin_ = std::ldexp(magnitude, -18) + std::ldexp(double(max_component(g.cell_size)), -16);
+    }
+
+    /// Calls `f(cell)` for every cell `tri` goes into, in increasing order.
+    template <class F>
+    void for_each_cell(const Triangle& tri, F&& f) const {
+        const AABB tb = tri.bounds();
+        std::uint32_t first[3], last[3];
+        int spanned = 0;  // axes along which the triangle covers several cells
+        for (int a = 0; a < 3; ++a) {
+            first[a] = cell_of(tb.lo[a] - margin_, a);
+            last[a] = cell_of(tb.hi[a] + margin_, a);
+            spanned += last[a] > first[a];
+        }
+        // When the range is one cell thick along two axes, the (connected)
+        // triangle meets every cell of the remaining column: the exact test
+        // would accept them all.
+        const bool exact = insert_ == GridInsert::sat && spanned >= 2;
+        const Vec3d p0(tri.p0), p1(tri.p1), p2(tri.p2);
+        for (std::uint32_t z = first[2]; z <= last[2]; ++z)
+            for (std::uint32_t y = first[1]; y <= last[1]; ++y)
+                for (std::uint32_t x = first[0]; x <= last[0]; ++x)
+                    if (!exact || triangle_box_overlap(p0, p1, p2, cell_box(x, y, z))) f(g_.index(x, y, z));
+    }
+
+private:
+    /// The cell holding coordinate `c` along `axis`, clamped to the grid.
+    std::uint32_t cell_of(double c, int axis) const {
+        const double size = g_.cell_size[axis];
+        if (size == 0) return 0;
+        const double k = std::floor((c - double(g_.bounds.lo[axis])) / size);
+        return std::uint32_t(std::clamp(k, 0.0, double(g_.cells[axis] - 1)));
+    }
+
+    AABBT<double> cell_box(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
+        const std::uint32_t k[3] = {x, y, z};
+        AABBT<double> box;
+        for (int a = 0; a < 3; ++a) {
+            const double lo = double(g_.bounds.lo[a]), size = double(g_.cell_size[a]);
+            box.lo[a] = lo + k[a] * size - margin_;
+            box.hi[a] = lo + (k[a] + 1) * size + margin_;
+        }
+        return box;
+    }
+
+    const GridLayout& g_;
+    GridInsert insert_;
+    double margin_;
+};
+
+}  // namespace
+
+GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
+    GridCells g;
+    const std::vector<std::uint32_t> ids = mesh.hittable_triangles();
+    g.hittable = ids.size();
+    g.degenerate = mesh.degenerate_count();
+    AABB bounds;
+    for (std::uint32_t id : ids) bounds.extend(mesh.triangle(id).bounds());
+    g.layout = grid_layout(bounds, ids.size(), params);
+    const CellAssigner assign(g.layout, params.insert);
+
+    // Pass 1: count the references of each cell.
+    const std::size_t cells = std::size_t(g.layout.cell_count());
+    g.offsets.assign(cells + 1, 0);
+    std::uint64_t total = 0;
+    for (std::uint32_t id : ids)
+        assign.for_each_cell(mesh.triangle(id), [&](std::uint32_t c) { ++g.offsets[c], ++total; });
+    if (total > std::numeric_limits<std::uint32_t>::max())
+        throw SpecError("grid: " + std::to_string(total) +
+                        " triangle references do not fit 32-bit cell offsets; use a smaller 'res' or 'lambda'");
+
+    // Prefix sum: offsets[c] becomes the end of cell c.
+    std::uint32_t end = 0;
+    for (std::uint32_t& o : g.offsets) o = end += o;
+
+    // Pass 2: fill each cell from its end, triangles in reverse order, so that
+    // offsets[c] ends at the start of cell c and every cell lists its
+    // triangles in mesh order (no cursor array needed).
+    g.prims.resize(total);
+    g.tris.resize(total);
+    for (auto it = ids.rbegin(); it != ids.rend(); ++it) {
+        const Triangle tri = mesh.triangle(*it);
+        assign.for_each_cell(tri, [&](std::uint32_t c) {
+            const std::uint32_t slot = --g.offsets[c];
+            g.prims[slot] = *it;
+            g.tris[slot] = tri;
+        });
+    }
+    return g;
+}
+
+}  // namespace raybench

@@ -1,0 +1,78 @@
+#pragma once
+// What the grid builder produces, independent of the triangle kernel: the
+// cell layout and the cell contents in the compact form of Lagae & Dutré 2008,
+// "Compact, fast and robust grids for ray tracing": one offset per cell (plus
+// one) into a single array of references, filled in two passes (count, prefix
+// sum, fill), never a container per cell.
+//
+// Storage choice: the triangles are duplicated in cell order next to their
+// mesh indices, so each cell is one contiguous TriangleRange and the grid uses
+// the same leaf loop as every other structure. A reference then costs
+// 4 + 36 bytes instead of 4 (plus 36 per triangle once), but a cell's
+// triangles are read sequentially instead of gathered from all over memory.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/aabb.h"
+#include "core/mesh.h"
+#include "kernels/triangle_range.h"
+#include "spec.h"
+
+namespace raybench {
+
+enum class GridInsert {
+    sat,   ///< a triangle goes into the cells it overlaps (exact separating-axis test)
+    bbox,  ///< ... into every cell its bounding box overlaps (cheaper, more references)
+};
+
+struct GridParams {
+    long res = 0;  ///< cells along the longest axis; 0 = Cleary's density rule
+    double lambda = 4;
+    GridInsert insert = GridInsert::sat;
+};
+
+/// `res`, `lambda`, `insert` and `kernel`, for the registry.
+std::vector<ParamInfo> grid_param_info();
+GridParams grid_params(const Spec& spec);
+
+/// The most cells a grid may have: 2^28 offsets are 1 GiB already.
+inline constexpr std::uint64_t max_grid_cells = std::uint64_t(1) << 28;
+
+/// Axis-aligned cells of equal size tiling `bounds`: cell (x, y, z) spans
+/// `bounds.lo + (x, y, z) * cell_size` to the next multiple. An axis of zero
+/// extent has one cell of zero size (and `inv_cell_size` 0 there, so every
+/// point maps to that cell).
+struct GridLayout {
+    AABB bounds;
+    std::array<std::uint32_t, 3> cells{1, 1, 1};
+    Vec3f cell_size, inv_cell_size;
+
+    std::uint64_t cell_count() const { return std::uint64_t(cells[0]) * cells[1] * cells[2]; }
+    std::uint32_t index(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
+        return (z * cells[1] + y) * cells[0] + x;
+    }
+};
+
+/// Chooses the cell counts for `triangles` triangles in `bounds`. Throws
+/// SpecError when the grid would exceed `max_grid_cells`.
+GridLayout grid_layout(const AABB& bounds, std::size_t triangles, const GridParams& params);
+
+struct GridCells {
+    GridLayout layout;
+    std::vector<std::uint32_t> offsets;  ///< cell c holds references [offsets[c], offsets[c + 1])
+    std::vector<std::uint32_t> prims;    ///< mesh index of each reference, in cell order
+    std::vector<Triangle> tris;          ///< the triangle of each reference
+    std::size_t hittable = 0, degenerate = 0;
+
+    TriangleRange cell(std::uint32_t c) const {
+        return {tris.data() + offsets[c], prims.data() + offsets[c], offsets[c + 1] - offsets[c]};
+    }
+};
+
+/// Builds the cells over the hittable triangles of `mesh` (degenerate ones
+/// are counted and left out). Throws SpecError for a grid that exceeds the
+/// cell limit or more references than 32-bit offsets can address.
+GridCells build_grid_cells(const Mesh& mesh, const GridParams& params);
+
+}  // namespace raybench
