@@ -4,6 +4,7 @@
 
 #include "accelerator.h"
 #include "brute.h"
+#include "grid/grid.h"
 #include "spec.h"
 #include "traced.h"
 
@@ -25,6 +26,8 @@ AcceleratorFactory kernel_templated() {
 const std::vector<AcceleratorInfo>& accelerator_registry() {
     static const std::vector<AcceleratorInfo> registry = {
         {"brute", "every triangle against every ray (the baseline)", {kernel_param()}, kernel_templated<BruteForce>()},
+        {"grid", "uniform grid, 3D-DDA traversal (Amanatides & Woo; compact cells of Lagae & Dutre)",
+         grid_param_info(), kernel_templated<Grid>()},
     };
     return registry;
 }

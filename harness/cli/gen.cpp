@@ -1,0 +1,52 @@
+// `raybench gen GENERATOR [--tris N] [--seed S] [--set key=value ...] --out MESH`
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "commands.h"
+#include "generators/generator.h"
+#include "mesh_io.h"
+
+namespace raybench::cli {
+namespace {
+
+struct GenOptions {
+    std::string generator;
+    std::size_t tris = 10000;
+    std::uint64_t seed = 1;
+    std::vector<std::string> set;
+    std::string out;
+};
+
+std::map<std::string, std::string> parse_assignments(const std::vector<std::string>& items) {
+    std::map<std::string, std::string> out;
+    for (const std::string& item : items) {
+        const std::size_t eq = item.find('=');
+        if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set '" + item + "': expected key=value");
+        if (!out.emplace(item.substr(0, eq), item.substr(eq + 1)).second)
+            throw std::invalid_argument("--set '" + item + "': key given twice");
+    }
+    return out;
+}
+
+void run(const GenOptions& o) {
+    const Mesh mesh = generate(o.generator, o.tris, o.seed, parse_assignments(o.set));
+    write_mesh(mesh, o.out);
+    std::cerr << o.generator << ": " << mesh.size() << " triangles, " << mesh.vertices().size() << " vertices, "
+              << mesh.degenerate_count() << " degenerate -> " << o.out << "\n";
+}
+
+}  // namespace
+
+void add_gen(CLI::App& app) {
+    auto o = std::make_shared<GenOptions>();
+    CLI::App* cmd = app.add_subcommand("gen", "Generate a procedural mesh");
+    cmd->add_option("generator", o->generator, "generator name (see `raybench list`)")->required();
+    cmd->add_option("--tris", o->tris, "target triangle count")->capture_default_str();
+    cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+    cmd->add_option("--set", o->set, "generator parameter key=value (repeatable)");
+    cmd->add_option("--out", o->out, "output mesh (.ply, .obj or .off)")->required();
+    cmd->callback([o] { run(*o); });
+}
+
+}  // namespace raybench::cli

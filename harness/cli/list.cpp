@@ -1,0 +1,52 @@
+// `raybench list`: every accelerator spec with its parameters and defaults,
+// every generator and ray kind.
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "generators/generator.h"
+#include "rays/ray_kinds.h"
+#include "spec.h"
+
+namespace raybench::cli {
+namespace {
+
+std::string allowed(const ParamInfo& p) {
+    std::string out;
+    for (const std::string& w : p.words) out += (out.empty() ? "" : "|") + w;
+    if (p.number != ParamInfo::Number::none) {
+        std::ostringstream range;
+        range << (p.number == ParamInfo::Number::integer ? "int" : "real") << " in [" << p.min << ", " << p.max
+              << "]";
+        out += (out.empty() ? "" : "|") + range.str();
+    }
+    return out;
+}
+
+void print_list() {
+    std::cout << "Accelerators (SPEC = name[:key=value,...]):\n";
+    for (const AcceleratorInfo& a : accelerator_registry()) {
+        std::cout << "  " << a.name << "  - " << a.help << "\n";
+        for (const ParamInfo& p : a.params)
+            std::cout << "      " << p.key << "=" << allowed(p) << "  (default " << p.default_value << ")  "
+                      << p.help << "\n";
+    }
+    std::cout << "\nGenerators (raybench gen NAME --set key=value):\n";
+    for (const GeneratorInfo& g : generator_registry()) {
+        std::cout << "  " << g.name << (g.closed ? "  [closed]" : "  [open]") << "  - " << g.help << "\n";
+        for (const GeneratorParam& p : g.params)
+            std::cout << "      " << p.key << " in [" << p.min << ", " << p.max << "]  (default " << p.default_value
+                      << ")  " << p.help << "\n";
+    }
+    std::cout << "\nRay kinds (raybench rays KIND):\n";
+    for (const RayKindInfo& k : ray_kind_registry()) std::cout << "  " << k.name << "  - " << k.help << "\n";
+}
+
+}  // namespace
+
+void add_list(CLI::App& app) {
+    CLI::App* cmd = app.add_subcommand("list", "List every accelerator spec, generator and ray kind");
+    cmd->callback(print_list);
+}
+
+}  // namespace raybench::cli

@@ -1,0 +1,77 @@
+// `raybench trace --mesh MESH --rays RAYS --accel SPEC [--query closest|any]
+//                 --out HITS [--stats FILE.json] [--threads T]`
+#include <nlohmann/json.hpp>
+
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "atomic_file.h"
+#include "commands.h"
+#include "mesh_io.h"
+#include "rays/ray_io.h"
+#include "trace.h"
+
+namespace raybench::cli {
+namespace {
+
+struct TraceOptions {
+    std::string mesh, rays, accel, query = "closest", out, stats;
+    int threads = 1;
+};
+
+void write_stats(const Accelerator& accel, const TraceResult& r, std::size_t rays, int threads,
+                 const std::string& path) {
+    const BuildStats& s = accel.stats();
+    nlohmann::ordered_json j;
+    j["spec"] = accel.spec();
+    j["query"] = r.query == Query::closest ? "closest" : "any";
+    j["threads"] = threads;
+    j["rays"] = rays;
+    j["build_seconds"] = s.build_seconds;
+    j["trace_seconds"] = r.seconds;
+    j["rays_per_second"] = r.seconds > 0 ? double(rays) / r.seconds : 0.0;
+    j["memory_bytes"] = s.memory_bytes;
+    j["geometry_bytes"] = s.geometry_bytes;
+    j["nodes"] = s.nodes;
+    j["leaves"] = s.leaves;
+    j["max_depth"] = s.max_depth;
+    j["triangle_references"] = s.triangle_references;
+    j["degenerate_triangles"] = s.degenerate_triangles;
+    if (s.sah_cost >= 0) j["sah_cost"] = s.sah_cost;
+    AtomicFile file(path);
+    file.stream() << std::setw(2) << j << "\n";
+    file.commit();
+}
+
+void run(const TraceOptions& o) {
+    const Query query = parse_query(o.query);
+    const Mesh mesh = read_mesh(o.mesh);
+    const std::vector<Ray> rays = read_rays(o.rays);
+    const auto accel = make_accelerator(o.accel, mesh, BuildOptions{o.threads});
+    const TraceResult result = trace(*accel, rays, query, o.threads);
+    write_hits(result, o.out);
+    if (!o.stats.empty()) write_stats(*accel, result, rays.size(), o.threads, o.stats);
+    std::cerr << accel->spec() << ": " << rays.size() << " rays in " << result.seconds << " s ("
+              << (result.seconds > 0 ? double(rays.size()) / result.seconds / 1e6 : 0.0) << " Mrays/s), build "
+              << accel->stats().build_seconds << " s\n";
+}
+
+}  // namespace
+
+void add_trace(CLI::App& app) {
+    auto o = std::make_shared<TraceOptions>();
+    CLI::App* cmd = app.add_subcommand("trace", "Trace a ray file through one accelerator and write the hits");
+    cmd->add_option("--mesh", o->mesh, "mesh file (.obj .ply .off .stl)")->required();
+    cmd->add_option("--rays", o->rays, "ray file (.csv)")->required();
+    cmd->add_option("--accel", o->accel, "accelerator spec (see `raybench list`)")->required();
+    cmd->add_option("--query", o->query, "closest or any")->capture_default_str()->check(
+        CLI::IsMember({"closest", "any"}));
+    cmd->add_option("--out", o->out, "output hits (.csv)")->required();
+    cmd->add_option("--stats", o->stats, "also write build and trace figures as JSON");
+    cmd->add_option("--threads", o->threads, "tracing threads")->capture_default_str()->check(
+        CLI::Range(1, 1024));
+    cmd->callback([o] { run(*o); });
+}
+
+}  // namespace raybench::cli

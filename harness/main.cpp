@@ -1,0 +1,32 @@
+// raybench: a benchmark and analysis harness for ray/triangle-mesh
+// acceleration structures. The commands are the contract of DESIGN.md.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "cli/commands.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"raybench: benchmark and analysis harness for ray/triangle-mesh acceleration structures"};
+    app.require_subcommand(1);
+    raybench::cli::add_list(app);
+    raybench::cli::add_gen(app);
+    raybench::cli::add_rays(app);
+    raybench::cli::add_trace(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        // CLI11 has an exit code per error class; the contract is 1 for all.
+        std::cerr << "raybench: error: " << e.what() << "\n";
+        if (e.get_exit_code() != 0) std::cerr << "Run with --help for more information.\n";
+        return e.get_exit_code() == 0 ? 0 : 1;
+    } catch (const std::exception& e) {
+        std::cerr << "raybench: error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

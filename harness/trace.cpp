@@ -1,0 +1,85 @@
+#include "trace.h"
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <stdexcept>
+
+#include "atomic_file.h"
+#include "core/fp_mode.h"
+
+namespace raybench {
+namespace {
+
+// Large enough that the per-batch virtual call and task overhead vanish,
+// small enough that threads balance on incoherent rays.
+constexpr std::size_t batch_size = 1024;
+
+void trace_range(const Accelerator& accel, std::span<const Ray> rays, TraceResult& r, std::size_t begin,
+                 std::size_t end) {
+    const ScopedFlushDenormals ftz;
+    for (std::size_t b = begin; b < end; b += batch_size) {
+        const std::size_t n = std::min(batch_size, end - b);
+        if (r.query == Query::closest)
+            accel.intersect(rays.subspan(b, n), std::span(r.hits).subspan(b, n));
+        else
+            accel.occluded(rays.subspan(b, n), std::span(r.occluded).subspan(b, n));
+    }
+}
+
+}  // namespace
+
+Query parse_query(const std::string& text) {
+    if (text == "closest") return Query::closest;
+    if (text == "any") return Query::any;
+    throw std::invalid_argument("unknown query '" + text + "', expected closest or any");
+}
+
+TraceResult trace(const Accelerator& accel, std::span<const Ray> rays, Query query, int threads) {
+    TraceResult r{query, {}, {}, 0};
+    if (query == Query::closest)
+        r.hits.resize(rays.size());
+    else
+        r.occluded.resize(rays.size());
+
+    const auto start = std::chrono::steady_clock::now();
+    if (threads <= 1) {
+        trace_range(accel, rays, r, 0, rays.size());
+    } else {
+        tbb::task_arena arena(threads);
+        arena.execute([&] {
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), batch_size),
+                              [&](const tbb::blocked_range<std::size_t>& range) {
+                                  trace_range(accel, rays, r, range.begin(), range.end());
+                              });
+        });
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+}
+
+void write_hits(const TraceResult& result, const std::string& path) {
+    AtomicFile file(path);
+    std::ostream& out = file.stream();
+    out << "ray,hit,t,prim,u,v\n";
+    const std::size_t n = result.query == Query::closest ? result.hits.size() : result.occluded.size();
+    std::string line;
+    for (std::size_t i = 0; i < n; ++i) {
+        line.clear();
+        if (result.query == Query::any) {
+            fmt::format_to(std::back_inserter(line), "{},{},,{},,\n", i, int(result.occluded[i]),
+                           result.occluded[i] ? "" : "-1");
+        } else if (const Hit& h = result.hits[i]; h.found()) {
+            fmt::format_to(std::back_inserter(line), "{},1,{:.9g},{},{:.9g},{:.9g}\n", i, h.t, h.prim, h.u, h.v);
+        } else {
+            fmt::format_to(std::back_inserter(line), "{},0,,-1,,\n", i);
+        }
+        out << line;
+    }
+    file.commit();
+}
+
+}  // namespace raybench

@@ -1,0 +1,162 @@
+// Conventions every registered structure must keep (DESIGN.md, Conventions),
+// and the brute-force kernels against the double-precision brute force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+
+#include "agreement.h"
+#include "generators/generator.h"
+#include "rays/ray_kinds.h"
+#include "spec.h"
+
+using namespace raybench;
+using namespace raybench::testing;
+
+namespace {
+
+std::vector<std::string> registered_names() {
+    std::vector<std::string> names;
+    for (const AcceleratorInfo& info : accelerator_registry()) names.push_back(info.name);
+    return names;
+}
+
+/// Structures that cannot order equal-t hits by primitive index (documented
+/// limitations of the external engines).
+bool breaks_ties_by_index(const std::string& name) { return name != "embree" && name != "cgal"; }
+
+class EveryAccelerator : public ::testing::TestWithParam<std::string> {
+protected:
+    Hit closest(const Mesh& mesh, const Ray& r) const {
+        const auto accel = make_accelerator(GetParam(), mesh);
+        Hit h;
+        accel->intersect(std::span(&r, 1), std::span(&h, 1));
+        return h;
+    }
+    bool any(const Mesh& mesh, const Ray& r) const {
+        const auto accel = make_accelerator(GetParam(), mesh);
+        std::uint8_t o = 0;
+        accel->occluded(std::span(&r, 1), std::span(&o, 1));
+        return o != 0;
+    }
+};
+
+const Mesh quad({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 2, 3}});
+
+TEST_P(EveryAccelerator, EmptyMeshHitsNothing) {
+    const Mesh empty;
+    EXPECT_FALSE(closest(empty, Ray{{0, 0, 1}, {0, 0, -1}}).found());
+    EXPECT_FALSE(any(empty, Ray{{0, 0, 1}, {0, 0, -1}}));
+}
+
+TEST_P(EveryAccelerator, UntraceableRaysHitNothing) {
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = INFINITY;
+    const Ray bad[] = {
+        {{nan, 0.5f, 1}, {0, 0, -1}},        {{0.5f, 0.5f, 1}, {0, nan, -1}},
+        {{inf, 0.5f, 1}, {0, 0, -1}},        {{0.5f, 0.5f, 1}, {0, 0, -inf}},
+        {{0.5f, 0.5f, 1}, {0, 0, 0}},        {{0.5f, 0.5f, 1}, {0, 0, -1}, 2.0f, 1.0f},
+        {{0.5f, 0.5f, 1}, {0, 0, -1}, nan},  {{0.5f, 0.5f, 1}, {0, 0, -1}, 0, nan},
+    };
+    for (const Ray& r : bad) {
+        EXPECT_FALSE(closest(quad, r).found());
+        EXPECT_FALSE(any(quad, r));
+    }
+}
+
+TEST_P(EveryAccelerator, BothEndsOfTheIntervalAreIncluded) {
+    // The quad lies at z = 0; from z = 1 straight down the hit is at t = 1.
+    for (auto [tmin, tmax, expected] : {std::tuple{0.0f, 1.0f, true}, {1.0f, INFINITY, true}, {1.0f, 1.0f, true},
+                                        {0.0f, 0.999f, false}, {1.001f, INFINITY, false}, {-0.0f, INFINITY, true}}) {
+        const Ray r{{0.3f, 0.6f, 1}, {0, 0, -1}, tmin, tmax};
+        const Hit h = closest(quad, r);
+        EXPECT_EQ(h.found(), expected) << tmin << " " << tmax;
+        EXPECT_EQ(any(quad, r), expected) << tmin << " " << tmax;
+        if (expected) EXPECT_FLOAT_EQ(h.t, 1.0f);
+    }
+}
+
+TEST_P(EveryAccelerator, ZeroAreaTrianglesAreNeverHit) {
+    // Triangle 0 is a point, 1 a segment, 2 the real one below both.
+    const Mesh mesh({{0.5f, 0.5f, 1}, {0, 0, 1}, {1, 1, 1}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
+                    {{0, 0, 0}, {1, 0, 2}, {3, 4, 5}});
+    ASSERT_EQ(mesh.degenerate_count(), 2u);
+    const Hit h = closest(mesh, Ray{{0.25f, 0.25f, 2}, {0, 0, -1}});
+    ASSERT_TRUE(h.found());
+    EXPECT_EQ(h.prim, 2);
+    EXPECT_FLOAT_EQ(h.t, 2.0f);
+    EXPECT_FALSE(any(mesh, Ray{{0.25f, 0.25f, 2}, {0, 0, -1}, 0, 1.5f}));
+}
+
+TEST_P(EveryAccelerator, TiesGoToTheLowerPrimitiveIndex) {
+    if (!breaks_ties_by_index(GetParam())) GTEST_SKIP() << GetParam() << " cannot order equal-t hits by index";
+    // The same triangle three times, and a ray exactly on the quad's diagonal.
+    const Mesh dup({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}, {1, 2, 0}, {0, 1, 2}});
+    EXPECT_EQ(closest(dup, Ray{{0.2f, 0.2f, 1}, {0, 0, -1}}).prim, 0);
+    EXPECT_EQ(closest(quad, Ray{{0.5f, 0.5f, 1}, {0, 0, -1}}).prim, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, EveryAccelerator, ::testing::ValuesIn(registered_names()),
+                         [](const auto& info) { return info.param; });
+
+// Each float kernel through brute force against brute force in double.
+class BruteKernels : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
+
+TEST_P(BruteKernels, AgreeWithDoublePrecisionUpToEdgeGrazingRays) {
+    const auto& [generator, kernel] = GetParam();
+    const Mesh mesh = generate(generator, 2000, 7, {});
+    const std::vector<Ray> rays = generate_rays("random", mesh, 3000, 11);
+    const auto reference = make_accelerator("brute:kernel=mt64", mesh);
+    const auto candidate = make_accelerator("brute:kernel=" + kernel, mesh);
+    const auto diffs = closest_disagreements(*candidate, *reference, rays);
+    EXPECT_LE(diffs.size(), rays.size() / 100);
+    expect_only_edge_disagreements(mesh, rays, diffs, 1e-4 * mesh.bounds().diagonal());
+    const auto any_diffs = any_disagreements(*candidate, *reference, rays);
+    EXPECT_LE(any_diffs.size(), rays.size() / 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(Generators, BruteKernels,
+                         ::testing::Combine(::testing::Values("sphere", "soup", "terrain"),
+                                            ::testing::Values("mt", "wt", "mt64")),
+                         [](const auto& info) {
+                             return std::get<0>(info.param) + "_" + std::get<1>(info.param);
+                         });
+
+/// Rays from the centre of a closed sphere exactly through every vertex and
+/// every edge midpoint: each must hit. Returns the number that miss.
+std::size_t sphere_leaks(const std::string& spec, double offset) {
+    const Mesh mesh = generate("sphere", 5000, 3, {{"offset", std::to_string(offset)}});
+    const Vec3f centre = mesh.bounds().center();
+    std::vector<Ray> rays;
+    for (const Vec3f& v : mesh.vertices()) rays.push_back({centre, v - centre});
+    for (const TriangleIndices& t : mesh.indices())
+        for (int e = 0; e < 3; ++e) {
+            const Vec3f mid = (mesh.vertices()[t[e]] + mesh.vertices()[t[(e + 1) % 3]]) * 0.5f;
+            rays.push_back({centre, mid - centre});
+        }
+    const auto accel = make_accelerator(spec, mesh);
+    std::vector<std::uint8_t> hit(rays.size());
+    accel->occluded(rays, hit);
+    std::vector<Hit> closest(rays.size());
+    accel->intersect(rays, closest);
+    std::size_t leaks = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) leaks += !hit[i] || !closest[i].found();
+    std::cout << "[ leaks    ] " << spec << " offset " << offset << ": " << leaks << " of " << rays.size()
+              << " rays\n";
+    return leaks;
+}
+
+TEST(Watertightness, WatertightKernelNeverLeaksFromInsideAClosedSphere) {
+    for (double offset : {0.0, 1e3, 1e6}) EXPECT_EQ(sphere_leaks("brute:kernel=wt", offset), 0u) << offset;
+}
+
+TEST(Watertightness, MollerTrumboreLeaksAreRareButCounted) {
+    // Möller–Trumbore has no watertightness guarantee: its leak count is the
+    // speed-accuracy trade the reports plot, printed here, not hidden. It must
+    // still be rare, or the kernel is broken rather than merely inexact.
+    for (double offset : {0.0, 1e3, 1e6})
+        for (const char* spec : {"brute:kernel=mt", "brute:kernel=mt64"})
+            EXPECT_LE(sphere_leaks(spec, offset), 50u) << spec << " offset " << offset;
+}
+
+}  // namespace
