@@ -1,0 +1,148 @@
+// The generator registry, and what every generator shares: parameter
+// checking, scale and offset, degenerate triangles, and the one rounding to
+// float.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+#include "generators/generator.h"
+#include "generators/shape.h"
+#include "random.h"
+
+namespace raybench {
+namespace {
+
+// Soup has 3 vertices per triangle and indices are 32-bit; this also keeps a
+// typo in --tris from exhausting memory.
+constexpr std::size_t max_tris = 100'000'000;
+
+const std::vector<GeneratorParam>& common_params() {
+    static const std::vector<GeneratorParam> params = {
+        {"scale", 1.0, 1e-6, 1e6, "uniform scale about the origin, applied first"},
+        {"offset", 0.0, -1e7, 1e7, "translation by (offset, offset, offset), applied after the scale"},
+        {"degenerate", 0.0, 0.0, 1.0,
+         "fraction of --tris made of extra zero-area triangles (repeated or collinear vertices)"},
+    };
+    return params;
+}
+
+std::string number(double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", x);
+    return text;
+}
+
+/// Zero-area triangle `j` over the shape's (already transformed) vertices:
+/// even ones repeat a vertex, odd ones put three points on a line parallel to
+/// x. Sharing y and z exactly, the collinear ones stay collinear after each
+/// coordinate is rounded to float on its own, at any scale and offset.
+TriangleIndices degenerate_triangle(Shape& shape, std::size_t j, Random& random) {
+    const auto pick = [&] { return std::uint32_t(random.next_u64() % shape.vertices.size()); };
+    const std::uint32_t a = pick(), b = pick();
+    if (j % 2 == 0) return {a, a, b};
+    const std::uint32_t c = pick();
+    const Vec3d base = shape.vertices[a];
+    const auto first = std::uint32_t(shape.vertices.size());
+    shape.vertices.push_back({shape.vertices[b].x, base.y, base.z});
+    shape.vertices.push_back({shape.vertices[c].x, base.y, base.z});
+    return {a, first, first + 1};
+}
+
+/// Mixes `count` degenerate triangles into the shape's, evenly spread: the
+/// j-th lands at position floor((j + 1/2) * total / count) of the result.
+void mix_in_degenerates(Shape& shape, std::size_t count, std::uint64_t seed) {
+    if (count == 0) return;
+    Random random(seed ^ 0xD1B54A32D192ED03ull);  // a stream apart from the shape's
+    const std::size_t total = shape.triangles.size() + count;
+    std::vector<TriangleIndices> mixed;
+    mixed.reserve(total);
+    std::size_t next = 0;
+    for (std::size_t j = 0; j < count; ++j) {
+        const std::size_t position = (2 * j + 1) * total / (2 * count);
+        while (mixed.size() < position) mixed.push_back(shape.triangles[next++]);
+        mixed.push_back(degenerate_triangle(shape, j, random));
+    }
+    mixed.insert(mixed.end(), shape.triangles.begin() + std::ptrdiff_t(next), shape.triangles.end());
+    shape.triangles = std::move(mixed);
+}
+
+Mesh make_with_common(const ShapeGenerator& generator, const GeneratorRequest& request) {
+    const auto degenerate = std::size_t(std::llround(request.params.at("degenerate") * double(request.tris)));
+    GeneratorRequest shape_request = request;
+    shape_request.tris = std::max<std::size_t>(request.tris - degenerate, 1);
+    Shape shape = generator.make(shape_request);
+    if (degenerate == request.tris) shape.triangles.clear();  // degenerate=1: only the shape's vertices remain
+
+    const double scale = request.params.at("scale"), offset = request.params.at("offset");
+    for (Vec3d& v : shape.vertices) v = v * scale + Vec3d{offset, offset, offset};
+    mix_in_degenerates(shape, degenerate, request.seed);
+
+    std::vector<Vec3f> vertices;
+    vertices.reserve(shape.vertices.size());
+    for (const Vec3d& v : shape.vertices) vertices.push_back(Vec3f(v));
+    return Mesh(std::move(vertices), std::move(shape.triangles));
+}
+
+GeneratorInfo with_common(ShapeGenerator generator) {
+    std::vector<GeneratorParam> params = generator.params;
+    params.insert(params.end(), common_params().begin(), common_params().end());
+    return {generator.name, generator.help, generator.closed, std::move(params),
+            [generator](const GeneratorRequest& request) { return make_with_common(generator, request); }};
+}
+
+template <class Item>
+std::string joined_names(const std::vector<Item>& items, std::string Item::*name) {
+    std::string text;
+    for (const Item& item : items) text += (text.empty() ? "" : ", ") + item.*name;
+    return text;
+}
+
+double parse_value(const std::string& generator, const GeneratorParam& param, const std::string& text) {
+    double value = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    const std::string where = "generator '" + generator + "': parameter " + param.key + "=" + text;
+    if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
+        throw GeneratorError(where + " is not a number");
+    if (!(value >= param.min && value <= param.max))
+        throw GeneratorError(where + " is out of range [" + number(param.min) + ", " + number(param.max) + "]");
+    return value;
+}
+
+}  // namespace
+
+const std::vector<GeneratorInfo>& generator_registry() {
+    static const std::vector<GeneratorInfo> registry = {
+        with_common(sphere_generator()),
+        with_common(soup_generator()),
+        with_common(terrain_generator()),
+    };
+    return registry;
+}
+
+Mesh generate(const std::string& name, std::size_t tris, std::uint64_t seed,
+              const std::map<std::string, std::string>& set) {
+    const auto& registry = generator_registry();
+    const auto info = std::find_if(registry.begin(), registry.end(), [&](const auto& g) { return g.name == name; });
+    if (info == registry.end())
+        throw GeneratorError("unknown generator '" + name + "' (known: " +
+                             joined_names(registry, &GeneratorInfo::name) + ")");
+    if (tris == 0) throw GeneratorError("generator '" + name + "': --tris must be at least 1");
+    if (tris > max_tris)
+        throw GeneratorError("generator '" + name + "': --tris " + std::to_string(tris) + " is more than " +
+                             std::to_string(max_tris));
+
+    GeneratorRequest request{tris, seed, {}};
+    for (const GeneratorParam& p : info->params) request.params[p.key] = p.default_value;
+    for (const auto& [key, text] : set) {
+        const auto param = std::find_if(info->params.begin(), info->params.end(),
+                                        [&](const GeneratorParam& p) { return p.key == key; });
+        if (param == info->params.end())
+            throw GeneratorError("generator '" + name + "': unknown parameter '" + key + "' (valid: " +
+                                 joined_names(info->params, &GeneratorParam::key) + ")");
+        request.params[key] = parse_value(name, *param, text);
+    }
+    return info->make(request);
+}
+
+}  // namespace raybench

@@ -1,0 +1,11 @@
+#pragma once
+// One function per ray kind, each defined in its own file; the registry lists them.
+#include "rays/ray_kinds.h"
+
+namespace raybench {
+
+RayKindInfo random_rays();
+RayKindInfo camera_rays();
+RayKindInfo inside_rays();
+
+}  // namespace raybench
