@@ -60,8 +60,8 @@ void check_value(const ParamInfo& p, const std::string& value) {
 ParamInfo kernel_param() {
     return {"kernel", "mt",
             "triangle test: mt = Moller-Trumbore (float), wt = watertight (Woop et al. 2013, float), "
-            "mt64 = Moller-Trumbore (double)",
-            {"mt", "wt", "mt64"}};
+            "mt64 = Moller-Trumbore (double), wt64 = watertight (double; the accuracy reference)",
+            {"mt", "wt", "mt64", "wt64"}};
 }
 
 const std::string& Spec::get(const std::string& key) const {
@@ -75,7 +75,9 @@ double Spec::get_real(const std::string& key) const { return std::stod(get(key))
 
 KernelKind Spec::kernel() const {
     const std::string& k = get("kernel");
-    return k == "wt" ? KernelKind::wt : k == "mt64" ? KernelKind::mt64 : KernelKind::mt;
+    for (KernelKind kind : {KernelKind::mt, KernelKind::wt, KernelKind::mt64, KernelKind::wt64})
+        if (k == kernel_name(kind)) return kind;
+    throw SpecError("unknown kernel '" + k + "'");
 }
 
 std::string Spec::canonical() const {

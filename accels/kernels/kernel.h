@@ -9,13 +9,14 @@
 
 namespace raybench {
 
-enum class KernelKind { mt, wt, mt64 };
+enum class KernelKind { mt, wt, mt64, wt64 };
 
 constexpr std::string_view kernel_name(KernelKind k) {
     switch (k) {
         case KernelKind::mt: return "mt";
         case KernelKind::wt: return "wt";
         case KernelKind::mt64: return "mt64";
+        case KernelKind::wt64: return "wt64";
     }
     return "?";
 }
@@ -26,6 +27,7 @@ decltype(auto) with_kernel(KernelKind k, F&& f) {
     switch (k) {
         case KernelKind::wt: return std::forward<F>(f).template operator()<Watertight>();
         case KernelKind::mt64: return std::forward<F>(f).template operator()<MollerTrumboreDouble>();
+        case KernelKind::wt64: return std::forward<F>(f).template operator()<WatertightDouble>();
         case KernelKind::mt: break;
     }
     return std::forward<F>(f).template operator()<MollerTrumboreFloat>();

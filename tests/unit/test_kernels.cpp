@@ -21,7 +21,7 @@ protected:
     }
 };
 
-using Kernels = ::testing::Types<MollerTrumboreFloat, Watertight, MollerTrumboreDouble>;
+using Kernels = ::testing::Types<MollerTrumboreFloat, Watertight, MollerTrumboreDouble, WatertightDouble>;
 TYPED_TEST_SUITE(KernelTest, Kernels);
 
 const Triangle unit{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
@@ -136,7 +136,8 @@ TYPED_TEST(KernelTest, EveryDominantAxisAndSign) {
 // Two triangles sharing an edge, rays exactly through points of that edge
 // with directions whose components are not exactly representable in the
 // shear: the watertight kernel must hit at least one of them every time.
-TEST(WatertightKernel, NoRayFallsThroughASharedEdge) {
+template <class Kernel>
+int shared_edge_misses() {
     const Triangle left{{0, 0, 0}, {1, 0.3f, 0}, {0.2f, 1, 0.1f}};
     const Triangle right{{1, 0.3f, 0}, {1.1f, 1.2f, -0.2f}, {0.2f, 1, 0.1f}};
     int misses = 0;
@@ -146,11 +147,15 @@ TEST(WatertightKernel, NoRayFallsThroughASharedEdge) {
         const Vec3f org{0.37f, 0.41f, 2.3f};
         const Ray r{org, on_edge - org};
         TriangleHit h;
-        const auto rd = Watertight::prepare(r);
-        if (!Watertight::intersect(rd, left, 0, INFINITY, h) && !Watertight::intersect(rd, right, 0, INFINITY, h))
-            ++misses;
+        const auto rd = Kernel::prepare(r);
+        if (!Kernel::intersect(rd, left, 0, INFINITY, h) && !Kernel::intersect(rd, right, 0, INFINITY, h)) ++misses;
     }
-    EXPECT_EQ(misses, 0);
+    return misses;
+}
+
+TEST(WatertightKernel, NoRayFallsThroughASharedEdge) {
+    EXPECT_EQ(shared_edge_misses<Watertight>(), 0);
+    EXPECT_EQ(shared_edge_misses<WatertightDouble>(), 0);
 }
 
 }  // namespace

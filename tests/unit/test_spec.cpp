@@ -32,7 +32,7 @@ TEST(Spec, UnknownAcceleratorListsTheKnownOnes) {
 
 TEST(Spec, UnknownValueListsTheAllowedOnes) {
     const std::string e = error_of("brute:kernel=foo");
-    EXPECT_NE(e.find("unknown value 'foo' for 'kernel', expected one of mt, wt, mt64"), std::string::npos) << e;
+    EXPECT_NE(e.find("unknown value 'foo' for 'kernel', expected one of mt, wt, mt64, wt64"), std::string::npos) << e;
 }
 
 TEST(Spec, UnknownKeyListsTheValidKeys) {
