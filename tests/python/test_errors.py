@@ -1,0 +1,98 @@
+"""Bad input of any kind: exit code 1, one clear message on stderr naming
+what was wrong, and no output file created or touched (DESIGN.md)."""
+
+import pytest
+
+TRIANGLES_OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"
+RAYS_CSV = "ox,oy,oz,dx,dy,dz\n0.2,0.2,1,0,0,-1\n0.7,0.7,1,0,0,-1\n"
+
+# name -> (files to create, command after `raybench`, text stderr must name).
+# {dir} is the folder of the inputs; every command writes {out} (and trace
+# also {stats}), which must not appear.
+CASES = {
+    "trace-bad-flag": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel brute --out {out} --bogus", "--bogus"),
+    "trace-bad-spec-value": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel brute:kernel=foo --out {out}", "foo"),
+    "trace-bad-spec-key": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel bvh:split=foo --out {out}", "bvh"),
+    "trace-unknown-accel": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel nosuch --out {out}", "nosuch"),
+    "trace-bad-query": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel brute --query sideways --out {out}", "sideways"),
+    "trace-missing-mesh": ({}, "trace --mesh {dir}/absent.obj --rays {dir}/ok.csv --accel brute --out {out}", "absent.obj"),
+    "trace-missing-rays": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/absent.csv --accel brute --out {out}", "absent.csv"),
+    "rays-bad-number": (
+        {"bad.csv": "ox,oy,oz,dx,dy,dz\n0,0,1,0,0,-1\n0,0,1,0,abc,-1\n"},
+        "trace --mesh {dir}/ok.obj --rays {dir}/bad.csv --accel brute --out {out}", "bad.csv"),
+    "rays-short-row": (
+        {"bad.csv": "ox,oy,oz,dx,dy,dz\n0,0,1,0,0\n"},
+        "trace --mesh {dir}/ok.obj --rays {dir}/bad.csv --accel brute --out {out}", "bad.csv"),
+    "rays-bad-header": (
+        {"bad.csv": "x,y,z,dx,dy,dz\n0,0,1,0,0,-1\n"},
+        "trace --mesh {dir}/ok.obj --rays {dir}/bad.csv --accel brute --out {out}", "bad.csv"),
+    "mesh-index-out-of-range": (
+        {"bad.obj": "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"},
+        "trace --mesh {dir}/bad.obj --rays {dir}/ok.csv --accel brute --out {out}", "bad.obj"),
+    "mesh-non-finite-vertex": (
+        {"bad.obj": "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"},
+        "trace --mesh {dir}/bad.obj --rays {dir}/ok.csv --accel brute --out {out}", "bad.obj"),
+    "mesh-truncated-off": (
+        {"bad.off": "OFF\n4 2 0\n0 0 0\n1 0 0\n"},
+        "trace --mesh {dir}/bad.off --rays {dir}/ok.csv --accel brute --out {out}", "bad.off"),
+    "mesh-unknown-format": (
+        {"bad.xyz": "0 0 0\n"}, "trace --mesh {dir}/bad.xyz --rays {dir}/ok.csv --accel brute --out {out}", "bad.xyz"),
+    "gen-unknown-generator": ({}, "gen nosuch --tris 100 --out {out}", "nosuch"),
+    "gen-unknown-key": ({}, "gen sphere --tris 100 --set nokey=1 --out {out}", "nokey"),
+    "gen-bad-value": ({}, "gen sphere --tris 100 --set bumps=abc --out {out}", "bumps"),
+    "gen-bad-flag": ({}, "gen sphere --bogus --out {out}", "--bogus"),
+    "rays-unknown-kind": ({}, "rays nosuch --mesh {dir}/ok.obj --count 10 --out {out}", "nosuch"),
+    "rays-missing-mesh": ({}, "rays random --mesh {dir}/absent.obj --count 10 --out {out}", "absent.obj"),
+}
+
+
+def output_names(case):
+    """The files a command would write: trace writes hits (and stats), gen a mesh, rays a ray file."""
+    command = CASES[case][1].split()[0]
+    return {"trace": ["hits.csv", "stats.json"], "gen": ["mesh.obj"], "rays": ["rays.csv"]}[command]
+
+
+def run_case(cli, case, inputs, outputs):
+    files, command, _ = CASES[case]
+    (inputs / "ok.obj").write_text(TRIANGLES_OBJ)
+    (inputs / "ok.csv").write_text(RAYS_CSV)
+    for name, text in files.items():
+        (inputs / name).write_text(text)
+    names = output_names(case)
+    args = command.format(dir=inputs, out=outputs / names[0]).split()
+    if len(names) > 1:
+        args += ["--stats", str(outputs / names[1])]
+    return cli(*args, ok=False)
+
+
+def check_message(case, result):
+    expected = CASES[case][2]
+    assert result.returncode == 1, f"exit {result.returncode}, stderr: {result.stderr}"
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    # One message (CLI11 may add a "Run with --help" hint line).
+    assert 1 <= len(lines) <= 2, result.stderr
+    assert expected in lines[0], f"stderr does not name {expected!r}: {result.stderr}"
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_bad_input_fails_cleanly_without_output(cli, case, tmp_path):
+    inputs, outputs = tmp_path / "in", tmp_path / "out"
+    inputs.mkdir()
+    outputs.mkdir()
+    result = run_case(cli, case, inputs, outputs)
+    check_message(case, result)
+    assert list(outputs.iterdir()) == [], "an output (or temporary) file was left behind"
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_bad_input_leaves_existing_output_untouched(cli, case, tmp_path):
+    inputs, outputs = tmp_path / "in", tmp_path / "out"
+    inputs.mkdir()
+    outputs.mkdir()
+    for name in output_names(case):
+        (outputs / name).write_text("earlier result\n")
+    result = run_case(cli, case, inputs, outputs)
+    check_message(case, result)
+    assert sorted(p.name for p in outputs.iterdir()) == sorted(output_names(case))
+    for name in output_names(case):
+        assert (outputs / name).read_text() == "earlier result\n", f"{name} was modified"
