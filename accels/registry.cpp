@@ -4,6 +4,7 @@
 
 #include "accelerator.h"
 #include "brute.h"
+#include "external/embree_accel.h"
 #include "grid/grid.h"
 #include "spec.h"
 #include "traced.h"
@@ -28,6 +29,8 @@ const std::vector<AcceleratorInfo>& accelerator_registry() {
         {"brute", "every triangle against every ray (the baseline)", {kernel_param()}, kernel_templated<BruteForce>()},
         {"grid", "uniform grid, 3D-DDA traversal (Amanatides & Woo; compact cells of Lagae & Dutre)",
          grid_param_info(), kernel_templated<Grid>()},
+        {"embree", "Intel Embree " + embree_version() + " (its BVH and traversal; Embree ignores quality=high in robust mode)",
+         embree_params(), make_embree},
     };
     return registry;
 }
