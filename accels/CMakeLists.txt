@@ -3,8 +3,12 @@ add_library(accels STATIC
   registry.cpp
   grid/grid_build.cpp
   external/embree_accel.cpp
+  external/cgal_accel.cpp
 )
 target_include_directories(accels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(accels PUBLIC TBB::tbb)
+# Header-only CGAL 5.5; it brings GMP and MPFR for epeck. Private: only
+# external/cgal_accel.cpp includes it.
+target_link_libraries(accels PRIVATE CGAL::CGAL)
 # Embree's headers stay private to external/embree_accel.cpp.
 target_link_libraries(accels PRIVATE embree)

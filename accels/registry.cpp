@@ -4,6 +4,7 @@
 
 #include "accelerator.h"
 #include "brute.h"
+#include "external/cgal_accel.h"
 #include "external/embree_accel.h"
 #include "grid/grid.h"
 #include "spec.h"
@@ -31,6 +32,8 @@ const std::vector<AcceleratorInfo>& accelerator_registry() {
          grid_param_info(), kernel_templated<Grid>()},
         {"embree", "Intel Embree " + embree_version() + " (its BVH and traversal; Embree ignores quality=high in robust mode)",
          embree_params(), make_embree},
+        {"cgal", "CGAL 5.5 AABB_tree (first_intersection, do_intersect); kernel= is CGAL's geometric kernel",
+         {cgal_kernel_param()}, make_cgal_accelerator},
     };
     return registry;
 }
