@@ -3,7 +3,7 @@
 // and the terrain both are such grids, so both reach a count the same way.
 #include <cmath>
 #include <cstddef>
-#include <limits>
+#include <utility>
 
 namespace raybench {
 
@@ -12,10 +12,12 @@ struct GridSize {
     std::size_t triangles() const { return 2 * rows * cols; }
 };
 
-/// The grid whose 2 * rows * cols is closest to `tris`, with cols / rows within
-/// a factor of two of `aspect` (ties go to the aspect closest to `aspect`).
-/// Rounding cols alone can miss by rows triangles; letting rows vary over that
-/// range lands within a few percent of any count above about 20.
+/// A grid with 2 * rows * cols close to `tris` and cols / rows within a factor
+/// of two of `aspect`. Rounding cols alone can miss by up to rows triangles;
+/// letting rows vary over that range lands within a few percent of any count
+/// above about 20. Any count within 2% is as good as exact, and among those
+/// the grid closest to the aspect wins (square cells matter more than the
+/// last percent); failing that, the closest count.
 inline GridSize fit_grid(std::size_t tris, double aspect, std::size_t min_rows, std::size_t min_cols) {
     const double ideal_rows = std::sqrt(double(tris) / (2 * aspect));
     std::size_t lo = std::size_t(std::floor(ideal_rows / std::sqrt(2.0)));
@@ -23,18 +25,18 @@ inline GridSize fit_grid(std::size_t tris, double aspect, std::size_t min_rows, 
     std::size_t hi = std::size_t(std::ceil(ideal_rows * std::sqrt(2.0)));
     if (hi < lo) hi = lo;
 
+    const double good_enough = 0.02 * double(tris);
     GridSize best{lo, min_cols};
-    std::size_t best_error = std::numeric_limits<std::size_t>::max();
+    std::pair<double, double> best_rank{INFINITY, INFINITY};  // (count error beyond good_enough, aspect error)
     for (std::size_t rows = lo; rows <= hi; ++rows) {
         std::size_t cols = std::size_t(std::llround(double(tris) / (2.0 * double(rows))));
         if (cols < min_cols) cols = min_cols;
         const GridSize g{rows, cols};
-        const std::size_t n = g.triangles();
-        const std::size_t error = n > tris ? n - tris : tris - n;
-        if (error < best_error ||
-            (error == best_error && std::abs(double(rows) - ideal_rows) < std::abs(double(best.rows) - ideal_rows))) {
+        const double error = std::abs(double(g.triangles()) - double(tris));
+        const std::pair<double, double> rank{error <= good_enough ? 0.0 : error, std::abs(double(rows) - ideal_rows)};
+        if (rank < best_rank) {
             best = g;
-            best_error = error;
+            best_rank = rank;
         }
     }
     return best;
