@@ -297,6 +297,9 @@ struct Declared {
     std::size_t vertices = 0;
     std::size_t faces = 0;
     std::optional<std::vector<Polygon>> polygons;
+    /// What OpenMesh is given to read instead of the file, where its reader
+    /// misreads valid files (empty: the file itself).
+    std::string openmesh_text;
 };
 
 /// OBJ: "v x y z [w]" and "f v[/vt[/vn]] ..." lines; indices from 1, negative
@@ -329,7 +332,9 @@ Declared scan_obj(const FileContext& file, std::string_view text) {
 
 /// OFF: a header word ending in "OFF", the counts "V F E", V vertex lines and F
 /// face lines "n i0 .. in-1 [colour]". "OFF BINARY" keeps its counts in
-/// big-endian ints after the header line.
+/// big-endian ints after the header line. OpenMesh's reader takes '#'
+/// comments (CGAL's OFF files open with a block of them) and float face
+/// colours for data, so it is given the file without either.
 Declared scan_off(const FileContext& file, std::string_view text) {
     LineScanner lines(text);
     std::string_view line;
@@ -350,6 +355,9 @@ Declared scan_off(const FileContext& file, std::string_view text) {
         d.faces = big_endian(4);
         return d;
     }
+    std::string& clean = d.openmesh_text;
+    clean.reserve(text.size());
+    clean.append(tok[0]).append("\n");
     tok.erase(tok.begin());  // counts may follow the header word on its line
     if (tok.empty()) {
         if (!lines.next(line, true)) file.fail("truncated: no vertex and face counts");
@@ -358,10 +366,12 @@ Declared scan_off(const FileContext& file, std::string_view text) {
     if (tok.size() < 2) file.fail_at(lines.line_number(), "expected the counts 'vertices faces edges'");
     d.vertices = file.number<std::size_t>(tok[0], lines.line_number());
     d.faces = file.number<std::size_t>(tok[1], lines.line_number());
+    clean.append(tok[0]).append(" ").append(tok[1]).append(" 0\n");
     for (std::size_t v = 0; v < d.vertices; ++v) {
         if (!lines.next(line, true))
             file.fail("truncated: " + std::to_string(v) + " of " + std::to_string(d.vertices) + " vertices");
         file.check_vertex(LineScanner::tokens(line), v, lines.line_number());
+        clean.append(line).append("\n");
     }
     d.polygons.emplace();
     for (std::size_t f = 0; f < d.faces; ++f) {
@@ -374,7 +384,11 @@ Declared scan_off(const FileContext& file, std::string_view text) {
             file.fail_at(n, "face " + std::to_string(f) + " lists " + std::to_string(tok.size() - 1) + " of " +
                                 std::to_string(corners) + " corners");
         Polygon& face = d.polygons->emplace_back();
-        for (std::size_t c = 1; c <= corners; ++c) face.push_back(file.number<std::int64_t>(tok[c], n));
+        for (std::size_t c = 1; c <= corners; ++c) {
+            face.push_back(file.number<std::int64_t>(tok[c], n));
+            clean.append(tok[c - 1]).append(" ");
+        }
+        clean.append(tok[corners]).append("\n");
         file.check_face(face, f, d.vertices, n);
     }
     return d;
@@ -647,7 +661,11 @@ Mesh read_mesh(const std::string& path) {
     silence_openmesh();
     PolygonImporter read;
     om::IO::Options options;
-    if (!om::IO::IOManager().read(path, read, options)) {
+    std::istringstream clean(declared.openmesh_text);
+    const bool read_ok = declared.openmesh_text.empty()
+                             ? om::IO::IOManager().read(path, read, options)
+                             : om::IO::IOManager().read(clean, ext.substr(1), read, options);
+    if (!read_ok) {
         // The readers add a face once its corner list is read, so the last
         // face they added is the one the file ended in.
         if (read.faces.empty())
