@@ -1,0 +1,65 @@
+#pragma once
+// The BVH builders: each turns the bounds of the triangles into a node array
+// and the order in which the leaves list the triangles. They know nothing of
+// triangles or kernels, only of boxes.
+//
+// Layout: depth first, the left child right after its parent, the parent
+// storing the index of its right child; a leaf covers the contiguous run
+// `order[index, index + count)`.
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "bvh/node.h"
+#include "core/aabb.h"
+
+namespace raybench {
+
+/// One primitive as a builder sees it: its box and its id. The builders use the
+/// box centre as the primitive's centroid (as Wald 2007 does).
+struct PrimRef {
+    AABB bounds;
+    std::uint32_t id;
+
+    float centroid(int axis) const { return (bounds.lo[axis] + bounds.hi[axis]) * 0.5f; }
+};
+
+struct BuildParams {
+    std::uint32_t max_leaf = 4;  ///< a node with more triangles is always split
+    std::uint32_t bins = 16;     ///< for the binned SAH
+};
+
+/// Traversal and intersection costs of the SAH, for building and for the
+/// reported cost alike (Aila, Karras & Laine 2013 use the same normalisation).
+inline constexpr float sah_traversal_cost = 1.0f;
+inline constexpr float sah_intersection_cost = 1.0f;
+
+struct BuiltTree {
+    std::vector<BvhNode> nodes;
+    std::vector<std::uint32_t> order;  ///< primitive ids in leaf order
+};
+
+enum class BvhSplit { median, sah_binned, sah_sweep };
+
+/// `median`: object median on the longest axis of the centroid bounds
+/// (std::nth_element); splits until a node holds at most `max_leaf`.
+BuiltTree build_median_bvh(std::vector<PrimRef> refs, const BuildParams& params);
+/// Binned SAH (Wald 2007, "On fast Construction of SAH-based Bounding Volume
+/// Hierarchies"): `bins` equal bins over the centroid bounds on all three axes.
+BuiltTree build_binned_sah_bvh(std::vector<PrimRef> refs, const BuildParams& params);
+/// Full-sweep SAH over the centroids, each axis presorted once and kept sorted
+/// by stable partitioning, so each level costs O(N).
+BuiltTree build_sweep_sah_bvh(std::vector<PrimRef> refs, const BuildParams& params);
+
+BuiltTree build_bvh(BvhSplit split, std::vector<PrimRef> refs, const BuildParams& params);
+
+/// The SAH cost of a tree normalised by the root's area (Aila, Karras & Laine
+/// 2013): sum over inner nodes of A(n)/A(root) * C_trav plus sum over leaves of
+/// A(n)/A(root) * count * C_isect. 0 for an empty tree.
+double sah_cost(std::span<const BvhNode> nodes);
+
+/// Deepest leaf (the root has depth 0).
+std::size_t max_depth(std::span<const BvhNode> nodes);
+
+}  // namespace raybench

@@ -1,0 +1,16 @@
+// One translation unit instantiates every BVH variant, so the registry stays
+// cheap to compile.
+#include "bvh/make_bvh.h"
+
+#include "bvh/bvh.h"
+#include "traced.h"
+
+namespace raybench {
+
+std::unique_ptr<Accelerator> make_bvh(const Spec& spec, const Mesh& mesh, const BuildOptions&) {
+    return with_kernel(spec.kernel(), [&]<class Kernel>() -> std::unique_ptr<Accelerator> {
+        return std::make_unique<Traced<Bvh<Kernel>>>(mesh, spec);
+    });
+}
+
+}  // namespace raybench

@@ -1,0 +1,22 @@
+#pragma once
+// The binary BVH node: 32 bytes, so one 64-byte cache line holds a sibling
+// pair (the left child always follows its parent, see builder.h).
+#include <cstdint>
+
+#include "core/aabb.h"
+
+namespace raybench {
+
+struct alignas(32) BvhNode {
+    AABB bounds;
+    /// Inner node: index of the right child (the left child is this node + 1).
+    /// Leaf: index of its first triangle in the structure's leaf order.
+    std::uint32_t index = 0;
+    /// Number of triangles of a leaf; 0 marks an inner node.
+    std::uint32_t count = 0;
+
+    bool is_leaf() const { return count != 0; }
+};
+static_assert(sizeof(BvhNode) == 32, "two nodes per cache line");
+
+}  // namespace raybench

@@ -1,0 +1,453 @@
+// The BVHs: every builder, kernel and width against brute force, the edge
+// cases of the box test, and the structural invariants of the trees.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+
+#include "agreement.h"
+#include "bvh/bvh.h"
+#include "generators/generator.h"
+#include "random.h"
+#include "spec.h"
+
+using namespace raybench;
+using namespace raybench::testing;
+
+namespace {
+
+const std::vector<std::string> splits = {"median", "sah-binned", "sah-sweep"};
+const std::vector<std::string> kernels = {"mt", "wt", "mt64"};
+
+/// Rays from a box twice the size of the mesh's (so many start inside it),
+/// isotropic directions; a third with a finite [tmin, tmax] window.
+std::vector<Ray> random_rays(const Mesh& mesh, std::size_t count, std::uint64_t seed) {
+    Random rng(seed);
+    const AABB b = mesh.bounds();
+    // At least half the diagonal on every axis, so a flat mesh is not only
+    // shot at from inside its own plane.
+    const Vec3f c = b.center(), e = max(b.extent(), Vec3f(1, 1, 1) * (0.5f * b.diagonal()));
+    std::vector<Ray> rays;
+    for (std::size_t i = 0; i < count; ++i) {
+        Ray r;
+        for (int a = 0; a < 3; ++a) {
+            r.org[a] = float(c[a] + e[a] * rng.uniform(-1, 1));
+            r.dir[a] = float(rng.normal());
+        }
+        if (i % 3 == 0) {
+            r.tmin = float(rng.uniform(0, 0.5) * b.diagonal());
+            r.tmax = r.tmin + float(rng.uniform(0, 1) * b.diagonal());
+        }
+        rays.push_back(r);
+    }
+    return rays;
+}
+
+/// A flat square grid of 2 n^2 triangles in the plane z = height.
+Mesh flat_grid(int n, float height) {
+    std::vector<Vec3f> v;
+    std::vector<TriangleIndices> t;
+    for (int y = 0; y <= n; ++y)
+        for (int x = 0; x <= n; ++x) v.push_back({float(x) / float(n), float(y) / float(n), height});
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            const std::uint32_t i = std::uint32_t(y * (n + 1) + x), up = i + std::uint32_t(n + 1);
+            t.push_back({i, i + 1, up + 1});
+            t.push_back({i, up + 1, up});
+        }
+    return Mesh(std::move(v), std::move(t));
+}
+
+const Mesh& test_mesh(const std::string& name) {
+    static std::map<std::string, Mesh> cache;
+    auto it = cache.find(name);
+    if (it != cache.end()) return it->second;
+    Mesh m = name == "sphere" ? generate("sphere", 2000, 5, {{"bumps", "0.05"}})
+           : name == "soup"   ? generate("soup", 2000, 6, {})
+           : name == "terrain" ? generate("terrain", 2000, 7, {})
+                               : flat_grid(30, 0.25f);
+    return cache.emplace(name, std::move(m)).first->second;
+}
+
+struct Answers {
+    std::vector<Hit> hits;
+    std::vector<std::uint8_t> occluded;
+};
+
+Answers answers(const Accelerator& accel, std::span<const Ray> rays) {
+    Answers a{std::vector<Hit>(rays.size()), std::vector<std::uint8_t>(rays.size())};
+    accel.intersect(rays, a.hits);
+    accel.occluded(rays, a.occluded);
+    return a;
+}
+
+/// Same primitive, bit-identical t, u, v; and the same occlusion answer.
+void expect_identical(const Answers& expected, const Answers& got, std::span<const Ray> rays, const std::string& what) {
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < rays.size() && wrong < 10; ++i) {
+        const Hit &e = expected.hits[i], &g = got.hits[i];
+        const bool same = e.prim == g.prim && (!e.found() || (e.t == g.t && e.u == g.u && e.v == g.v));
+        if (!same || expected.occluded[i] != got.occluded[i]) {
+            ++wrong;
+            ADD_FAILURE() << what << " ray " << i << ": expected prim " << e.prim << " t " << e.t << " occluded "
+                          << int(expected.occluded[i]) << ", got prim " << g.prim << " t " << g.t << " occluded "
+                          << int(got.occluded[i]);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Agreement with brute force on random rays.
+
+/// Brute force's answers, computed once per mesh and kernel (the rays of a
+/// mesh are always the same).
+const Answers& brute_answers(const std::string& mesh_name, const std::string& kernel, std::span<const Ray> rays) {
+    static std::map<std::string, Answers> cache;
+    const std::string key = mesh_name + "/" + kernel;
+    auto it = cache.find(key);
+    if (it == cache.end())
+        it = cache.emplace(key, answers(*make_accelerator("brute:kernel=" + kernel, test_mesh(mesh_name)), rays)).first;
+    return it->second;
+}
+
+using AgreementCase = std::tuple<std::string, std::string, std::string, std::string>;  // mesh, split, kernel, width
+
+class BvhAgreement : public ::testing::TestWithParam<AgreementCase> {};
+
+TEST_P(BvhAgreement, MatchesBruteForce) {
+    const auto& [mesh_name, split, kernel, width] = GetParam();
+    const Mesh& mesh = test_mesh(mesh_name);
+    const std::vector<Ray> rays = random_rays(mesh, 1000, 17);
+    const std::string options = "split=" + split + ",kernel=" + kernel + ",width=" + width;
+
+    // The same kernel through brute force: only traversal can differ, and it
+    // must not. Float Moller-Trumbore may be contracted into FMAs differently
+    // where it is inlined, so it is held to the reference below instead.
+    const Answers& expected = brute_answers(mesh_name, kernel, rays);
+    const auto reference = make_accelerator("brute:kernel=mt64", mesh);
+    for (const char* robust : {"1", "0"}) {
+        const auto bvh = make_accelerator("bvh:" + options + ",robust=" + robust, mesh);
+        if (kernel != "mt") expect_identical(expected, answers(*bvh, rays), rays, bvh->spec());
+        // Against the double-precision reference: only edge-grazing rays differ.
+        const auto diffs = closest_disagreements(*bvh, *reference, rays);
+        EXPECT_LE(diffs.size(), rays.size() / 100) << bvh->spec();
+        expect_only_edge_disagreements(mesh, rays, diffs, 1e-4 * mesh.bounds().diagonal());
+        EXPECT_LE(any_disagreements(*bvh, *reference, rays).size(), rays.size() / 100) << bvh->spec();
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Bvh, BvhAgreement,
+                         ::testing::Combine(::testing::Values("sphere", "soup", "terrain", "flat"),
+                                            ::testing::ValuesIn(splits), ::testing::ValuesIn(kernels),
+                                            ::testing::Values("2")),
+                         [](const auto& info) {
+                             std::string name = std::get<0>(info.param) + "_" + std::get<1>(info.param) + "_" +
+                                                std::get<2>(info.param) + "_w" + std::get<3>(info.param);
+                             std::replace(name.begin(), name.end(), '-', '_');
+                             return name;
+                         });
+
+// ---------------------------------------------------------------------------
+// Edge cases, for every split.
+
+class BvhEdgeCases : public ::testing::TestWithParam<std::string> {
+protected:
+    std::string spec(const std::string& extra = "") const { return "bvh:split=" + GetParam() + extra; }
+
+    /// Same kernel through brute force and the BVH: identical answers.
+    void expect_like_brute(const Mesh& mesh, std::span<const Ray> rays, const std::string& extra = "") const {
+        const auto brute = make_accelerator("brute:kernel=wt", mesh);
+        const auto bvh = make_accelerator(spec(",kernel=wt" + extra), mesh);
+        expect_identical(answers(*brute, rays), answers(*bvh, rays), rays, bvh->spec());
+    }
+};
+
+TEST_P(BvhEdgeCases, EmptyMesh) {
+    const Mesh empty;
+    const auto bvh = make_accelerator(spec(), empty);
+    const std::vector<Ray> rays = {{{0, 0, 1}, {0, 0, -1}}};
+    const Answers a = answers(*bvh, rays);
+    EXPECT_FALSE(a.hits[0].found());
+    EXPECT_EQ(a.occluded[0], 0);
+    EXPECT_EQ(bvh->stats().nodes, 0u);
+    EXPECT_EQ(bvh->stats().sah_cost, 0.0);
+}
+
+TEST_P(BvhEdgeCases, OneTriangle) {
+    const Mesh one({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}});
+    const auto bvh = make_accelerator(spec(), one);
+    const std::vector<Ray> rays = {{{0.25f, 0.25f, 2}, {0, 0, -1}}, {{0.75f, 0.75f, 2}, {0, 0, -1}}};
+    const Answers a = answers(*bvh, rays);
+    ASSERT_TRUE(a.hits[0].found());
+    EXPECT_EQ(a.hits[0].prim, 0);
+    EXPECT_FLOAT_EQ(a.hits[0].t, 2.0f);
+    EXPECT_FALSE(a.hits[1].found());
+    EXPECT_EQ(a.occluded[0], 1);
+    EXPECT_EQ(a.occluded[1], 0);
+    // One leaf: the SAH cost is its triangle count, exactly.
+    EXPECT_EQ(bvh->stats().nodes, 1u);
+    EXPECT_EQ(bvh->stats().sah_cost, 1.0);
+}
+
+TEST_P(BvhEdgeCases, AllTrianglesInOnePlane) {
+    // The boxes have zero thickness in z; rays lie in the plane (along it,
+    // starting inside and outside it) or cross it steeply and at grazing angles.
+    const Mesh mesh = test_mesh("flat");
+    Random rng(3);
+    std::vector<Ray> rays;
+    for (int i = 0; i < 400; ++i) {
+        const Vec3f org{float(rng.uniform(-0.5, 1.5)), float(rng.uniform(-0.5, 1.5)), 0.25f};
+        const Vec3f in_plane{float(rng.normal()), float(rng.normal()), 0.0f};
+        rays.push_back({org, in_plane});
+        rays.push_back({org, {in_plane.x, in_plane.y, -0.0f}});
+        rays.push_back({{org.x, org.y, 1.25f}, {in_plane.x, in_plane.y, -1.0f}});
+        rays.push_back({{org.x, org.y, 0.25f + 1e-3f}, {in_plane.x, in_plane.y, -1e-4f}});
+    }
+    expect_like_brute(mesh, rays);
+    expect_like_brute(mesh, rays, ",robust=0");
+    const auto bvh = make_accelerator(spec(), mesh);
+    std::vector<Hit> hits(rays.size());
+    bvh->intersect(rays, hits);
+    EXPECT_TRUE(std::any_of(hits.begin(), hits.end(), [](const Hit& h) { return h.found(); }));
+}
+
+TEST_P(BvhEdgeCases, TmaxBeforeTheFirstHitMisses) {
+    const Mesh& mesh = test_mesh("sphere");
+    const auto brute = make_accelerator("brute:kernel=wt", mesh);
+    const auto bvh = make_accelerator(spec(",kernel=wt"), mesh);
+    std::vector<Ray> rays = random_rays(mesh, 1000, 23);
+    std::vector<Hit> first(rays.size());
+    brute->intersect(rays, first);
+    std::vector<Ray> shortened, exact;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        if (!first[i].found()) continue;
+        Ray r = rays[i];
+        r.tmax = std::nextafter(first[i].t, -INFINITY);
+        if (r.tmax < r.tmin) continue;
+        shortened.push_back(r);
+        r.tmax = first[i].t;  // inclusive: the hit itself is still found
+        exact.push_back(r);
+    }
+    ASSERT_GT(shortened.size(), 50u);
+    const Answers a = answers(*bvh, shortened);
+    const Answers b = answers(*bvh, exact);
+    const Answers ref = answers(*brute, shortened);
+    for (std::size_t i = 0; i < shortened.size(); ++i) {
+        EXPECT_TRUE(!a.hits[i].found() || a.hits[i].t < exact[i].tmax) << i;
+        EXPECT_TRUE(b.hits[i].found()) << i;
+        EXPECT_EQ(b.hits[i].t, exact[i].tmax) << i;
+        EXPECT_EQ(a.hits[i].prim, ref.hits[i].prim) << i;
+        EXPECT_EQ(a.occluded[i], ref.occluded[i]) << i;
+    }
+}
+
+TEST_P(BvhEdgeCases, AxisAlignedRaysWithSignedZeros) {
+    const Mesh& mesh = test_mesh("terrain");
+    const AABB b = mesh.bounds();
+    Random rng(5);
+    std::vector<Ray> rays;
+    for (int i = 0; i < 300; ++i) {
+        const Vec3f org{float(rng.uniform(b.lo.x, b.hi.x)), float(rng.uniform(b.lo.y, b.hi.y)),
+                        float(rng.uniform(b.lo.z, b.hi.z))};
+        for (int axis = 0; axis < 3; ++axis)
+            for (float sign : {1.0f, -1.0f}) {
+                Vec3f dir{rng.uniform() < 0.5 ? 0.0f : -0.0f, rng.uniform() < 0.5 ? 0.0f : -0.0f,
+                          rng.uniform() < 0.5 ? 0.0f : -0.0f};
+                dir[axis] = sign;
+                rays.push_back({org, dir});
+            }
+    }
+    expect_like_brute(mesh, rays);
+    expect_like_brute(mesh, rays, ",robust=0");
+}
+
+TEST_P(BvhEdgeCases, OriginsOnNodeSlabPlanes) {
+    // Origins exactly on a face plane of a node's box, the direction parallel
+    // to that plane (the 0 * inf case of the slab test) or crossing it.
+    const Mesh& mesh = test_mesh("soup");
+    const Bvh<Watertight> tree(mesh, parse_spec(spec()));
+    Random rng(9);
+    std::vector<Ray> rays;
+    for (std::size_t n = 0; n < tree.nodes().size(); n += 11) {
+        const AABB& box = tree.nodes()[n].bounds;
+        const int axis = int(n % 3);
+        for (float plane : {box.lo[axis], box.hi[axis]}) {
+            Vec3f org = box.center();
+            org[axis] = plane;
+            Vec3f dir{float(rng.normal()), float(rng.normal()), float(rng.normal())};
+            dir[axis] = 0.0f;
+            rays.push_back({org, dir});
+            dir[axis] = -0.0f;
+            rays.push_back({org, dir});
+            dir[axis] = float(rng.normal());
+            rays.push_back({org, dir});
+        }
+    }
+    expect_like_brute(mesh, rays);
+    expect_like_brute(mesh, rays, ",robust=0");
+}
+
+INSTANTIATE_TEST_SUITE_P(Bvh, BvhEdgeCases, ::testing::ValuesIn(splits), [](const auto& info) {
+    std::string name = info.param;
+    std::replace(name.begin(), name.end(), '-', '_');
+    return name;
+});
+
+// ---------------------------------------------------------------------------
+// Structural invariants of the trees.
+
+class BvhStructure : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
+
+bool contains(const AABB& outer, const AABB& inner) {
+    for (int a = 0; a < 3; ++a)
+        if (inner.lo[a] < outer.lo[a] || inner.hi[a] > outer.hi[a]) return false;
+    return true;
+}
+
+TEST_P(BvhStructure, TreeInvariants) {
+    const auto& [mesh_name, split] = GetParam();
+    // A few degenerate triangles too: they must be left out and counted.
+    const Mesh mesh = generate(mesh_name, 2000, 11, {{"degenerate", "0.05"}});
+    ASSERT_GT(mesh.degenerate_count(), 0u);
+    const int max_leaf = 3;
+    const Bvh<Watertight> tree(mesh, parse_spec("bvh:split=" + split + ",leaf=" + std::to_string(max_leaf)));
+    const auto nodes = tree.nodes();
+    const auto prims = tree.triangles().prims();
+    ASSERT_FALSE(nodes.empty());
+
+    // Depth first: a pre-order walk from the root meets the nodes as 0, 1, 2...
+    // and the leaves' triangle runs as consecutive pieces of [0, N).
+    std::size_t next_node = 0, next_prim = 0, leaves = 0, deepest = 0;
+    std::function<void(std::uint32_t, std::size_t)> walk = [&](std::uint32_t i, std::size_t depth) {
+        ASSERT_EQ(i, next_node++);
+        ASSERT_LT(i, nodes.size());
+        deepest = std::max(deepest, depth);
+        const BvhNode& n = nodes[i];
+        if (n.is_leaf()) {
+            ++leaves;
+            EXPECT_EQ(n.index, next_prim);
+            EXPECT_LE(n.count, std::uint32_t(max_leaf));
+            next_prim += n.count;
+            for (std::uint32_t k = 0; k < n.count; ++k)
+                EXPECT_TRUE(contains(n.bounds, mesh.triangle(prims[n.index + k]).bounds())) << "leaf " << i;
+            return;
+        }
+        EXPECT_GT(n.index, i + 1);
+        EXPECT_TRUE(contains(n.bounds, nodes[i + 1].bounds)) << "node " << i;
+        EXPECT_TRUE(contains(n.bounds, nodes[n.index].bounds)) << "node " << i;
+        walk(i + 1, depth + 1);
+        walk(n.index, depth + 1);
+    };
+    walk(0, 0);
+    EXPECT_EQ(next_node, nodes.size());
+    EXPECT_EQ(next_prim, prims.size());
+
+    // Every hittable triangle exactly once.
+    std::vector<std::uint32_t> sorted(prims.begin(), prims.end());
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(sorted, mesh.hittable_triangles());
+
+    const BuildStats s = tree.stats();
+    EXPECT_EQ(s.nodes, nodes.size());
+    EXPECT_EQ(s.leaves, leaves);
+    EXPECT_EQ(s.max_depth, deepest);
+    EXPECT_EQ(s.triangle_references, mesh.size() - mesh.degenerate_count());
+    EXPECT_EQ(s.degenerate_triangles, mesh.degenerate_count());
+    EXPECT_EQ(s.memory_bytes, nodes.size() * 32);
+    EXPECT_EQ(s.geometry_bytes, prims.size() * (sizeof(Triangle) + 4));
+    // A binary tree over L leaves has L - 1 inner nodes.
+    EXPECT_EQ(s.nodes, 2 * s.leaves - 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Bvh, BvhStructure,
+                         ::testing::Combine(::testing::Values("sphere", "soup"), ::testing::ValuesIn(splits)),
+                         [](const auto& info) {
+                             std::string name = std::get<0>(info.param) + "_" + std::get<1>(info.param);
+                             std::replace(name.begin(), name.end(), '-', '_');
+                             return name;
+                         });
+
+/// Clusters of tiny triangles far apart: the median splits clusters where
+/// the SAH separates them.
+Mesh clustered(int clusters, int per_cluster, std::uint64_t seed) {
+    Random rng(seed);
+    std::vector<Vec3f> v;
+    std::vector<TriangleIndices> t;
+    for (int c = 0; c < clusters; ++c) {
+        const Vec3f centre{float(rng.uniform(-100, 100)), float(rng.uniform(-100, 100)), float(rng.uniform(-100, 100))};
+        for (int i = 0; i < per_cluster; ++i) {
+            const std::uint32_t base = std::uint32_t(v.size());
+            for (int k = 0; k < 3; ++k)
+                v.push_back(centre + Vec3f{float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)),
+                                           float(rng.uniform(-1, 1))});
+            t.push_back({base, base + 1, base + 2});
+        }
+    }
+    return Mesh(std::move(v), std::move(t));
+}
+
+TEST(BvhSah, SahBuildersBeatTheMedianOnClusteredAndSoupMeshes) {
+    for (const Mesh& mesh : {clustered(37, 50, 4), generate("soup", 3000, 2, {})}) {
+        const auto cost = [&](const std::string& split) {
+            return make_accelerator("bvh:split=" + split, mesh)->stats().sah_cost;
+        };
+        const double median = cost("median"), binned = cost("sah-binned"), sweep = cost("sah-sweep");
+        EXPECT_GT(median, 0);
+        EXPECT_LE(binned, median);
+        EXPECT_LE(sweep, median);
+    }
+}
+
+TEST(BvhSah, CostOfTwoLeavesInClosedForm) {
+    // Two unit triangles far apart on x, leaf=1: root box [0, 11] x [0, 1] x 0,
+    // each leaf box [0, 1] x [0, 1] x 0. Half areas: root 11, leaves 1 each, so
+    // the normalised cost is 1 (root) + 2 * (1/11) * 1.
+    const Mesh mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {10, 0, 0}, {11, 0, 0}, {10, 1, 0}}, {{0, 1, 2}, {3, 4, 5}});
+    for (const std::string& split : splits) {
+        const auto bvh = make_accelerator("bvh:split=" + split + ",leaf=1", mesh);
+        EXPECT_DOUBLE_EQ(bvh->stats().sah_cost, 1.0 + 2.0 / 11.0) << split;
+        EXPECT_EQ(bvh->stats().max_depth, 1u);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Counting build and spec errors.
+
+TEST(BvhCounts, CountsMatchAOneLeafTreeAndStayBelowBruteForce) {
+    const Mesh three({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 1, 2}, {0, 1, 2}});
+    const auto leaf = make_accelerator("bvh:leaf=4", three);
+    const std::vector<Ray> down = {{{0.2f, 0.2f, 1}, {0, 0, -1}}, {{0.2f, 0.2f, 1}, {0, 0, -1}}};
+    TraversalCounts c;
+    ASSERT_TRUE(leaf->count(down, Query::closest, c));
+    EXPECT_EQ(c.rays, 2u);
+    EXPECT_EQ(c.nodes_visited, 2u);
+    EXPECT_EQ(c.triangles_tested, 6u);
+
+    const Mesh& mesh = test_mesh("sphere");
+    const std::vector<Ray> rays = random_rays(mesh, 500, 31);
+    const auto bvh = make_accelerator("bvh", mesh);
+    TraversalCounts closest, any;
+    bvh->count(rays, Query::closest, closest);
+    bvh->count(rays, Query::any, any);
+    EXPECT_GT(closest.nodes_per_ray(), 1.0);
+    EXPECT_LT(closest.triangles_per_ray(), double(mesh.size()) / 20);
+    EXPECT_LE(any.triangles_tested, closest.triangles_tested);
+}
+
+TEST(BvhSpec, BadValuesNameTheKey) {
+    const Mesh& mesh = test_mesh("flat");
+    for (const char* bad : {"bvh:split=middle", "bvh:bins=1", "bvh:bins=x", "bvh:leaf=0", "bvh:robust=2",
+                            "bvh:width=3", "bvh:kernel=mt32"}) {
+        try {
+            make_accelerator(bad, mesh);
+            ADD_FAILURE() << bad << " was accepted";
+        } catch (const SpecError& e) {
+            const std::string key(std::string(bad).substr(4, std::string(bad).find('=') - 4));
+            EXPECT_NE(std::string(e.what()).find("'" + key + "'"), std::string::npos) << e.what();
+        }
+    }
+}
+
+}  // namespace
