@@ -1,6 +1,11 @@
 add_library(accels STATIC
   spec.cpp
   registry.cpp
+  bvh/builder.cpp
+  bvh/median_builder.cpp
+  bvh/binned_sah_builder.cpp
+  bvh/sweep_sah_builder.cpp
+  bvh/make_bvh.cpp
   grid/grid_build.cpp
   external/embree_accel.cpp
   external/cgal_accel.cpp

@@ -4,6 +4,8 @@
 
 #include "accelerator.h"
 #include "brute.h"
+#include "bvh/bvh_spec.h"
+#include "bvh/make_bvh.h"
 #include "external/cgal_accel.h"
 #include "external/embree_accel.h"
 #include "grid/grid.h"
@@ -30,6 +32,8 @@ const std::vector<AcceleratorInfo>& accelerator_registry() {
         {"brute", "every triangle against every ray (the baseline)", {kernel_param()}, kernel_templated<BruteForce>()},
         {"grid", "uniform grid, 3D-DDA traversal (Amanatides & Woo; compact cells of Lagae & Dutre)",
          grid_param_info(), kernel_templated<Grid>()},
+        {"bvh", "bounding volume hierarchy: median, binned SAH or sweep SAH build, binary or wide nodes",
+         bvh_params(), make_bvh},
         {"embree", "Intel Embree " + embree_version() + " (its BVH and traversal; Embree ignores quality=high in robust mode)",
          embree_params(), make_embree},
         {"cgal", "CGAL 5.5 AABB_tree (first_intersection, do_intersect); kernel= is CGAL's geometric kernel",
