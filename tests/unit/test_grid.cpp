@@ -461,7 +461,8 @@ TEST(GridEdgeCases, EmptyMeshAndOnlyDegenerateTrianglesMissEverything) {
 TEST(GridEdgeCases, OneTriangle) {
     const Mesh mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}});
     const std::vector<Ray> rays = test_rays(AABB{{-0.5f, -0.5f, -0.5f}, {1.5f, 1.5f, 0.5f}}, 2000, 14);
-    for (const char* res : {"res=1", "res=16", "res=auto"}) expect_same_as_brute(mesh, std::string("grid:") + res + ",kernel=wt", "wt", rays);
+    for (const char* res : {"res=1", "res=16", "res=auto"})
+        expect_same_as_brute(mesh, std::string("grid:") + res + ",kernel=wt", "wt", rays);
     // Closed form: straight down onto (0.25, 0.25).
     const auto grid = make_accelerator("grid:res=16,kernel=mt64", mesh);
     const Ray down{{0.25f, 0.25f, 2}, {0, 0, -1}};
@@ -550,6 +551,44 @@ TEST(GridEdgeCases, OriginsExactlyOnCellBoundariesAndAxisAlignedRays) {
         }
         expect_same_as_brute(mesh, std::string("grid:") + res + ",kernel=wt", "wt", rays);
         expect_same_as_brute(mesh, std::string("grid:") + res + ",kernel=mt64", "mt64", rays);
+    }
+}
+
+TEST(GridEdgeCases, WallsWithinRoundingOfCellBoundariesAreNeverMissed) {
+    // Walls x = const at every cell boundary the traversal computes in float
+    // and at the floats a few ulps either side: each such wall touches two
+    // cells within rounding, and a cell that leaves it out leaks rays.
+    const AABB bounds{{0.1f, 0, 0}, {0.9f, 1, 1}};
+    for (long res : {7L, 13L}) {
+        const GridLayout g = grid_layout(bounds, 1, GridParams{.res = res});
+        std::vector<Vec3f> v;
+        std::vector<TriangleIndices> t;
+        auto wall = [&](float x) {
+            const auto i = std::uint32_t(v.size());
+            v.insert(v.end(), {{x, 0, 0}, {x, 1, 0}, {x, 1, 1}, {x, 0, 1}});
+            t.push_back({i, i + 1, i + 2});
+            t.push_back({i, i + 2, i + 3});
+        };
+        wall(bounds.lo.x), wall(bounds.hi.x);
+        for (std::uint32_t k = 1; k < g.cells[0]; ++k) {
+            float x = bounds.lo.x + float(k) * g.cell_size.x;
+            for (int ulps = 0; ulps < 3; ++ulps) x = std::nextafter(x, 0.0f);
+            for (int ulps = -3; ulps <= 3; ++ulps, x = std::nextafter(x, 1.0f))
+                if (ulps % 3 == 0 || res == 7) wall(x);
+        }
+        const Mesh mesh(v, t);
+        Random rng{std::uint64_t(res)};
+        std::vector<Ray> rays;
+        for (int i = 0; i < 2000; ++i) {
+            const Vec3f org{float(rng.uniform(0.1, 0.9)), float(rng.uniform()), float(rng.uniform())};
+            const float dx = rng.next_u64() & 1 ? 1.0f : -1.0f;
+            const Vec3f dir = i % 2 ? Vec3f{dx, 0, 0}
+                                    : Vec3f{dx, float(rng.uniform(-0.3, 0.3)), float(rng.uniform(-0.3, 0.3))};
+            rays.push_back({org, dir});
+        }
+        const std::string spec = "grid:res=" + std::to_string(res);
+        expect_same_as_brute(mesh, spec + ",kernel=wt", "wt", rays);
+        expect_same_as_brute(mesh, spec + ",kernel=mt64", "mt64", rays);
     }
 }
 
