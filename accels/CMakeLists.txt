@@ -7,6 +7,9 @@ add_library(accels STATIC
   bvh/sweep_sah_builder.cpp
   bvh/make_bvh.cpp
   grid/grid_build.cpp
+  kdtree/kdtree_build.cpp
+  kdtree/spatial_median_builder.cpp
+  kdtree/sah_builder.cpp
   external/embree_accel.cpp
   external/cgal_accel.cpp
 )

@@ -9,6 +9,7 @@
 #include "external/cgal_accel.h"
 #include "external/embree_accel.h"
 #include "grid/grid.h"
+#include "kdtree/kdtree.h"
 #include "spec.h"
 #include "traced.h"
 
@@ -32,6 +33,8 @@ const std::vector<AcceleratorInfo>& accelerator_registry() {
         {"brute", "every triangle against every ray (the baseline)", {kernel_param()}, kernel_templated<BruteForce>()},
         {"grid", "uniform grid, 3D-DDA traversal (Amanatides & Woo; compact cells of Lagae & Dutre)",
          grid_param_info(), kernel_templated<Grid>()},
+        {"kdtree", "kd-tree: spatial middle, object median (nth_element or median of medians) or SAH "
+         "(Wald & Havran 2006, perfect splits)", kdtree_params(), kernel_templated<KdTree>()},
         {"bvh", "bounding volume hierarchy: median, binned SAH or sweep SAH build, binary or wide nodes",
          bvh_params(), make_bvh},
         {"embree", "Intel Embree " + embree_version() + " (its BVH and traversal; Embree ignores quality=high in robust mode)",

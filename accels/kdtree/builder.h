@@ -1,0 +1,64 @@
+#pragma once
+// What the kd-tree builders share: writing nodes in depth-first order, and
+// the builders' entry points (one .cpp each).
+#include <cmath>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "kdtree/kdtree.h"
+
+namespace raybench {
+
+/// Appends nodes in depth-first order. A builder calls `inner`, builds the
+/// below subtree (which therefore starts at the next index), calls
+/// `start_above` with the inner node's index, then builds the above subtree.
+class KdTreeWriter {
+public:
+    std::uint32_t inner(int axis, float split) {
+        nodes_.push_back(KdNode::inner(axis, split));
+        return std::uint32_t(nodes_.size() - 1);
+    }
+    void start_above(std::uint32_t inner_node) { nodes_[inner_node].set_above_child(checked(nodes_.size(), "nodes")); }
+    void leaf(std::span<const std::uint32_t> prims) {
+        checked(prims_.size() + prims.size(), "triangle references");
+        nodes_.push_back(KdNode::leaf(std::uint32_t(prims_.size()), checked(prims.size(), "triangles in a leaf")));
+        prims_.insert(prims_.end(), prims.begin(), prims.end());
+    }
+
+    KdTreeData finish(const AABB& bounds) && {
+        KdTreeData data;
+        data.nodes = std::move(nodes_);
+        data.prims = std::move(prims_);
+        data.bounds = bounds;
+        return data;
+    }
+
+private:
+    static std::uint32_t checked(std::size_t n, const char* what) {
+        if (n > KdNode::max_index)
+            throw std::length_error(std::string("kd-tree: too many ") + what + " for the 8-byte node layout");
+        return std::uint32_t(n);
+    }
+    std::vector<KdNode> nodes_;
+    std::vector<std::uint32_t> prims_;
+};
+
+/// The depth bound: the parameter, or 8 + 1.3 log2(N) (Wald & Havran 2006,
+/// section 4.2), never beyond what the traversal stack holds.
+inline int max_depth_for(const KdBuildParams& params, std::size_t triangles) {
+    const int automatic = int(8 + 1.3 * std::log2(double(std::max<std::size_t>(triangles, 1))));
+    return std::min(params.max_depth > 0 ? params.max_depth : automatic, kd_depth_limit);
+}
+
+/// The bounds of the hittable triangles: the root cell.
+inline AABB hittable_bounds(const Mesh& mesh, std::span<const std::uint32_t> prims) {
+    AABB b;
+    for (std::uint32_t p : prims) b.extend(mesh.triangle(p).bounds());
+    return b;
+}
+
+KdTreeData build_spatial_median(const Mesh& mesh, const KdBuildParams& params);
+KdTreeData build_sah(const Mesh& mesh, const KdBuildParams& params);
+
+}  // namespace raybench

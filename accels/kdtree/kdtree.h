@@ -1,0 +1,178 @@
+#pragma once
+// kd-trees over triangles: the 8-byte node, the flattened tree every builder
+// produces, and the front-to-back traversal (pbrt-v3's KdTreeAccel::Intersect,
+// Havran's TA_rec_B without the entry/exit points).
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+#include "core/aabb.h"
+#include "core/mesh.h"
+#include "core/stats.h"
+#include "kernels/triangle_range.h"
+#include "spec.h"
+
+namespace raybench {
+
+/// One node in 8 bytes. The low two bits of `bits_` hold the split axis of an
+/// inner node (0, 1, 2) or 3 for a leaf; the upper 30 bits hold the index of
+/// an inner node's above child (the below child is always the next node:
+/// depth-first order) or a leaf's triangle count. `payload_` is the split
+/// position (as float bits) or the leaf's offset into the triangle array.
+class KdNode {
+public:
+    static constexpr std::uint32_t max_index = (1u << 30) - 1;
+
+    static KdNode inner(int axis, float split) { return {std::bit_cast<std::uint32_t>(split), std::uint32_t(axis)}; }
+    static KdNode leaf(std::uint32_t offset, std::uint32_t count) { return {offset, (count << 2) | 3u}; }
+
+    bool is_leaf() const { return (bits_ & 3u) == 3u; }
+    int axis() const { return int(bits_ & 3u); }
+    float split() const { return std::bit_cast<float>(payload_); }
+    std::uint32_t above_child() const { return bits_ >> 2; }
+    std::uint32_t offset() const { return payload_; }
+    std::uint32_t count() const { return bits_ >> 2; }
+
+    void set_above_child(std::uint32_t index) { bits_ = (bits_ & 3u) | (index << 2); }
+
+    friend bool operator==(const KdNode&, const KdNode&) = default;
+
+private:
+    KdNode(std::uint32_t payload, std::uint32_t bits) : payload_(payload), bits_(bits) {}
+    std::uint32_t payload_;
+    std::uint32_t bits_;
+};
+static_assert(sizeof(KdNode) == 8);
+
+enum class KdSplit { spatial, median, mom, sah };
+
+/// The deepest tree any builder makes (the traversal stack is sized by it).
+constexpr int kd_depth_limit = 63;
+
+/// Everything the `kdtree:` spec sets, checked by the spec parser.
+struct KdBuildParams {
+    KdSplit split = KdSplit::sah;
+    std::uint32_t leaf_size = 8;  ///< spatial/median/mom: split nodes with more triangles
+    int max_depth = 0;            ///< 0: 8 + 1.3 log2(N), the bound of Wald & Havran
+    double traversal_cost = 15;   ///< K_T
+    double intersection_cost = 20;  ///< K_I
+    double empty_factor = 0.8;    ///< lambda: the cost of a split with one empty side is scaled by this
+};
+
+std::vector<ParamInfo> kdtree_params();
+KdBuildParams kdtree_build_params(const Spec& spec);
+
+/// A built tree: nodes in depth-first order (root first) and, for each leaf,
+/// a contiguous run of mesh triangle indices in `prims` (a triangle straddling
+/// a split appears in several leaves).
+struct KdTreeData {
+    std::vector<KdNode> nodes;
+    std::vector<std::uint32_t> prims;
+    AABB bounds;  ///< of the hittable triangles: the root cell
+    BuildStats stats;
+};
+
+/// Builds with the split the parameters name and fills in the stats.
+KdTreeData build_kdtree(const Mesh& mesh, const KdBuildParams& params);
+
+template <class Kernel>
+class KdTree {
+public:
+    KdTree(const Mesh& mesh, const Spec& spec) : KdTree(mesh, kdtree_build_params(spec)) {}
+    KdTree(const Mesh& mesh, const KdBuildParams& params) : data_(build_kdtree(mesh, params)) {
+        tris_.reserve(data_.prims.size());
+        for (std::uint32_t p : data_.prims) tris_.push_back(mesh.triangle(p));
+    }
+
+    template <class Count>
+    Hit closest(const Ray& ray, Count& count) const {
+        const typename Kernel::RayData kray = Kernel::prepare(ray);
+        Hit best;
+        best.t = ray.tmax;
+        traverse(ray, best.t, count, [&](TriangleRange range) {
+            closest_in<Kernel>(kray, range, ray.tmin, best, count);
+            return false;
+        });
+        if (!best.found()) best.t = INFINITY;
+        return best;
+    }
+
+    template <class Count>
+    bool any(const Ray& ray, Count& count) const {
+        const typename Kernel::RayData kray = Kernel::prepare(ray);
+        bool hit = false;
+        traverse(ray, ray.tmax, count, [&](TriangleRange range) {
+            return hit = any_in<Kernel>(kray, range, ray.tmin, ray.tmax, count);
+        });
+        return hit;
+    }
+
+    BuildStats stats() const { return data_.stats; }
+    const KdTreeData& data() const { return data_; }
+
+private:
+    /// Visits the leaves the ray crosses in [tmin, tmax] front to back and
+    /// calls `leaf(range)` on each until it returns true. A cell whose entry
+    /// distance lies beyond `tlimit` (the closest hit so far) is skipped:
+    /// nothing in it can be closer. Equal distances are still visited, so the
+    /// lower-index tie rule sees every candidate.
+    template <class Count, class Leaf>
+    void traverse(const Ray& ray, const float& tlimit, Count& count, Leaf&& leaf) const {
+        const BoxRay box_ray(ray);
+        float tmin, tmax;
+        if (!slab_intersect<true>(box_ray, data_.bounds, ray.tmin, ray.tmax, tmin, tmax)) return;
+        const float org[3] = {ray.org.x, ray.org.y, ray.org.z};
+        const float inv_dir[3] = {box_ray.inv_dir.x, box_ray.inv_dir.y, box_ray.inv_dir.z};
+
+        struct Todo {
+            std::uint32_t node;
+            float tmin, tmax;
+        };
+        Todo stack[kd_depth_limit + 1];
+        int top = 0;
+        std::uint32_t index = 0;
+        for (;;) {
+            if (!(tmin > tlimit)) {
+                const KdNode node = data_.nodes[index];
+                count.node();
+                if (!node.is_leaf()) {
+                    const int a = node.axis();
+                    // The cell the ray is in before t_split comes first: below
+                    // for a direction component >= +0, above for <= -0 (the
+                    // sign of 1/d keeps the sign of a zero). With d = +-0 the
+                    // ray never crosses, t_split = +-inf picks the origin's
+                    // side; an origin on the plane gives NaN: the ray lies in
+                    // the plane and both cells are visited over the whole
+                    // interval (the NaN-ignoring min/max below).
+                    const float t_split = (node.split() - org[a]) * inv_dir[a];
+                    const bool below_first = !(inv_dir[a] < 0);
+                    const std::uint32_t first = below_first ? index + 1 : node.above_child();
+                    const std::uint32_t second = below_first ? node.above_child() : index + 1;
+                    if (t_split > tmax) {
+                        index = first;
+                    } else if (t_split < tmin) {
+                        index = second;
+                    } else {
+                        stack[top++] = {second, max_ignoring_nan(tmin, t_split), tmax};
+                        tmax = min_ignoring_nan(tmax, t_split);
+                        index = first;
+                    }
+                    continue;
+                }
+                const TriangleRange range{tris_.data() + node.offset(), data_.prims.data() + node.offset(),
+                                          node.count()};
+                if (leaf(range)) return;
+            }
+            if (top == 0) return;
+            --top;
+            index = stack[top].node;
+            tmin = stack[top].tmin;
+            tmax = stack[top].tmax;
+        }
+    }
+
+    KdTreeData data_;
+    std::vector<Triangle> tris_;  ///< data_.prims' triangles, in leaf order
+};
+
+}  // namespace raybench

@@ -1,0 +1,84 @@
+// The `kdtree:` parameters, the choice of builder, and the statistics every
+// kd-tree reports whichever builder made it.
+#include <algorithm>
+
+#include "kdtree/builder.h"
+
+namespace raybench {
+
+std::vector<ParamInfo> kdtree_params() {
+    using N = ParamInfo::Number;
+    return {
+        {"split", "sah",
+         "spatial = middle of the longest axis, median = object median (std::nth_element), mom = the same "
+         "median by median-of-medians selection, sah = Wald & Havran 2006 (perfect splits, O(N log N))",
+         {"spatial", "median", "mom", "sah"}},
+        kernel_param(),
+        {"leaf", "8", "spatial/median/mom: largest leaf before a split is forced", {}, N::integer, 1, 1 << 20},
+        {"depth", "0", "maximum depth, 0 = 8 + 1.3 log2(N)", {}, N::integer, 0, kd_depth_limit},
+        {"ct", "15", "sah: cost of a traversal step K_T", {}, N::real, 0, 1e6},
+        {"ci", "20", "sah: cost of a triangle test K_I", {}, N::real, 1e-6, 1e6},
+        {"empty", "0.8", "sah: factor lambda on the cost of a split with an empty side", {}, N::real, 0, 1},
+    };
+}
+
+KdBuildParams kdtree_build_params(const Spec& spec) {
+    KdBuildParams p;
+    const std::string& split = spec.get("split");
+    p.split = split == "spatial" ? KdSplit::spatial
+              : split == "median" ? KdSplit::median
+              : split == "mom"    ? KdSplit::mom
+                                  : KdSplit::sah;
+    p.leaf_size = std::uint32_t(spec.get_int("leaf"));
+    p.max_depth = int(spec.get_int("depth"));
+    p.traversal_cost = spec.get_real("ct");
+    p.intersection_cost = spec.get_real("ci");
+    p.empty_factor = spec.get_real("empty");
+    return p;
+}
+
+namespace {
+
+struct StatsWalk {
+    const KdTreeData& tree;
+    const KdBuildParams& params;
+    BuildStats& stats;
+    double cost = 0;  ///< sum of K_T A(inner) + K_I |leaf| A(leaf)
+
+    void visit(std::uint32_t index, const AABB& cell, std::size_t depth) {
+        const KdNode node = tree.nodes[index];
+        stats.max_depth = std::max(stats.max_depth, depth);
+        const double area = cell.half_area();
+        if (node.is_leaf()) {
+            ++stats.leaves;
+            stats.triangle_references += node.count();
+            cost += params.intersection_cost * node.count() * area;
+            return;
+        }
+        cost += params.traversal_cost * area;
+        AABB below = cell, above = cell;
+        below.hi[node.axis()] = above.lo[node.axis()] = node.split();
+        visit(index + 1, below, depth + 1);
+        visit(node.above_child(), above, depth + 1);
+    }
+};
+
+}  // namespace
+
+KdTreeData build_kdtree(const Mesh& mesh, const KdBuildParams& params) {
+    KdTreeData tree = params.split == KdSplit::sah ? build_sah(mesh, params) : build_spatial_median(mesh, params);
+    BuildStats& s = tree.stats;
+    s.nodes = tree.nodes.size();
+    s.memory_bytes = tree.nodes.size() * sizeof(KdNode) + tree.prims.size() * sizeof(std::uint32_t);
+    s.geometry_bytes = tree.prims.size() * sizeof(Triangle);
+    s.degenerate_triangles = mesh.degenerate_count();
+    StatsWalk walk{tree, params, s};
+    walk.visit(0, tree.bounds, 0);
+    // The expected cost of a random ray through the root cell (no empty-space
+    // factor): the sum over nodes weighted by area relative to the root's.
+    const double root_area = tree.bounds.half_area();
+    s.sah_cost = root_area > 0 ? walk.cost / root_area : 0;
+    return tree;
+}
+
+}  // namespace raybench

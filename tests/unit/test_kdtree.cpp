@@ -1,0 +1,400 @@
+// kd-trees: every split and kernel against brute force, the median and
+// median-of-medians trees against each other, the BFPRT selection against
+// sorting, and the traversal's edge cases (zero direction components, origins
+// on split planes, flat scenes, short rays).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "agreement.h"
+#include "generators/generator.h"
+#include "kdtree/kdtree.h"
+#include "kdtree/median_of_medians.h"
+#include "random.h"
+#include "traced.h"
+
+using namespace raybench;
+using namespace raybench::testing;
+
+namespace {
+
+const char* const splits[] = {"spatial", "median", "mom", "sah"};
+const char* const kernels[] = {"mt", "wt", "mt64"};
+
+std::string kd_spec(const std::string& split, const std::string& kernel = "mt64") {
+    return "kdtree:split=" + split + ",kernel=" + kernel;
+}
+
+/// Rays from anywhere in (and around) the mesh's box: half of them aimed at a
+/// random point of a random triangle, so most hit, and half in random
+/// directions. Many start inside the box.
+std::vector<Ray> test_rays(const Mesh& mesh, std::size_t count, std::uint64_t seed) {
+    Random rng(seed);
+    const AABB b = mesh.bounds();
+    const Vec3f e = b.extent();
+    std::vector<Ray> rays;
+    for (std::size_t i = 0; i < count; ++i) {
+        const Vec3f o{float(rng.uniform(b.lo.x - 0.2 * e.x, b.hi.x + 0.2 * e.x)),
+                      float(rng.uniform(b.lo.y - 0.2 * e.y, b.hi.y + 0.2 * e.y)),
+                      float(rng.uniform(b.lo.z - 0.2 * e.z, b.hi.z + 0.2 * e.z))};
+        Vec3f d;
+        if (i % 2 == 0 && !mesh.empty()) {
+            const Triangle t = mesh.triangle(rng.next_u64() % mesh.size());
+            double u = rng.uniform(), v = rng.uniform();
+            if (u + v > 1) u = 1 - u, v = 1 - v;
+            d = t.p0 + (t.p1 - t.p0) * float(u) + (t.p2 - t.p0) * float(v) - o;
+        } else {
+            d = Vec3f{float(rng.normal()), float(rng.normal()), float(rng.normal())};
+        }
+        rays.push_back({o, d});
+    }
+    return rays;
+}
+
+std::vector<Hit> closest_hits(const Accelerator& a, std::span<const Ray> rays) {
+    std::vector<Hit> hits(rays.size());
+    a.intersect(rays, hits);
+    return hits;
+}
+std::vector<std::uint8_t> any_hits(const Accelerator& a, std::span<const Ray> rays) {
+    std::vector<std::uint8_t> hits(rays.size());
+    a.occluded(rays, hits);
+    return hits;
+}
+
+/// Whether brute force's hit is one no spatial subdivision can reproduce: the
+/// ray runs parallel to an axis plane that the hit triangle does not reach
+/// (possible in rounding when the gap is below the kernel's precision, as on
+/// a sphere's equator at z ~ 1e-17), so every cell the ray crosses excludes it.
+bool kernel_hit_off_the_triangle(const Mesh& mesh, const Ray& ray, const Hit& hit) {
+    if (!hit.found()) return false;
+    const AABB b = mesh.triangle(std::size_t(hit.prim)).bounds();
+    for (int a = 0; a < 3; ++a)
+        if (ray.dir[a] == 0 && (ray.org[a] < b.lo[a] || ray.org[a] > b.hi[a])) return true;
+    return false;
+}
+
+/// The same kernel through the tree and through brute force: identical
+/// answers (same triangle, same t), so any difference is the traversal's.
+void expect_same_as_brute(const Mesh& mesh, std::span<const Ray> rays, const std::string& split,
+                          const std::string& kernel) {
+    const auto tree = make_accelerator(kd_spec(split, kernel), mesh);
+    const auto brute = make_accelerator("brute:kernel=" + kernel, mesh);
+    const std::vector<Hit> got = closest_hits(*tree, rays), expected = closest_hits(*brute, rays);
+    const std::vector<std::uint8_t> got_any = any_hits(*tree, rays), expected_any = any_hits(*brute, rays);
+    int reported = 0;
+    std::size_t off_the_triangle = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        if (kernel_hit_off_the_triangle(mesh, rays[i], expected[i])) {
+            ++off_the_triangle;
+            continue;
+        }
+        const bool same = got[i].prim == expected[i].prim && (!got[i].found() || got[i].t == expected[i].t) &&
+                          got_any[i] == expected_any[i];
+        if (!same && reported++ < 5)
+            ADD_FAILURE() << split << "/" << kernel << " ray " << i << ": brute prim " << expected[i].prim << " t "
+                          << expected[i].t << " any " << int(expected_any[i]) << ", kd-tree prim " << got[i].prim
+                          << " t " << got[i].t << " any " << int(got_any[i]);
+    }
+    EXPECT_LE(off_the_triangle, rays.size() / 50) << split << "/" << kernel;
+}
+
+struct NamedMesh {
+    std::string name;
+    Mesh mesh;
+};
+
+const std::vector<NamedMesh>& test_meshes() {
+    static const std::vector<NamedMesh> meshes = {
+        {"sphere", generate("sphere", 1500, 3, {{"bumps", "0.1"}})},
+        {"soup", generate("soup", 1000, 4, {{"size", "0.2"}})},
+        {"terrain", generate("terrain", 1500, 5, {{"degenerate", "0.05"}})},
+    };
+    return meshes;
+}
+
+TEST(KdTree, EverySplitAndKernelAgreesWithBruteForce) {
+    for (const NamedMesh& m : test_meshes()) {
+        SCOPED_TRACE(m.name);
+        const std::vector<Ray> rays = test_rays(m.mesh, 1000, 11);
+        const auto reference = make_accelerator("brute:kernel=mt64", m.mesh);
+        for (const char* split : splits) {
+            for (const char* kernel : kernels) {
+                SCOPED_TRACE(kd_spec(split, kernel));
+                expect_same_as_brute(m.mesh, rays, split, kernel);
+                // Against the double reference only near-edge rays may differ.
+                const auto tree = make_accelerator(kd_spec(split, kernel), m.mesh);
+                expect_only_edge_disagreements(m.mesh, rays, closest_disagreements(*tree, *reference, rays), 1e-4);
+                EXPECT_LE(any_disagreements(*tree, *reference, rays).size(), rays.size() / 100);
+            }
+        }
+    }
+}
+
+TEST(KdTree, TreesAreRealAndStatsConsistent) {
+    for (const NamedMesh& m : test_meshes()) {
+        for (const char* split : splits) {
+            SCOPED_TRACE(m.name + " " + split);
+            const auto accel = make_accelerator(kd_spec(split), m.mesh);
+            const BuildStats& s = accel->stats();
+            EXPECT_GT(s.leaves, 10u);
+            EXPECT_EQ(s.nodes, 2 * s.leaves - 1);  // a full binary tree
+            EXPECT_GE(s.triangle_references, m.mesh.size() - m.mesh.degenerate_count());
+            EXPECT_EQ(s.degenerate_triangles, m.mesh.degenerate_count());
+            EXPECT_GT(s.sah_cost, 0);
+            // Fewer triangle tests per ray than brute force, by far.
+            const std::vector<Ray> rays = test_rays(m.mesh, 200, 12);
+            TraversalCounts counts;
+            ASSERT_TRUE(accel->count(rays, Query::closest, counts));
+            EXPECT_LT(counts.triangles_per_ray(), 0.25 * double(m.mesh.size()));
+            EXPECT_GT(counts.nodes_per_ray(), 1.0);
+        }
+    }
+}
+
+TEST(KdTree, SahTreeIsCheaperThanSpatialMiddle) {
+    // Not a theorem, but the whole point of the heuristic on a clustered scene.
+    const Mesh& soup = test_meshes()[1].mesh;
+    const double sah = make_accelerator(kd_spec("sah"), soup)->stats().sah_cost;
+    const double spatial = make_accelerator(kd_spec("spatial"), soup)->stats().sah_cost;
+    EXPECT_LT(sah, spatial);
+}
+
+TEST(KdTree, MedianAndMedianOfMediansBuildIdenticalTrees) {
+    for (const NamedMesh& m : test_meshes()) {
+        for (const char* leaf : {"1", "3", "8"}) {
+            SCOPED_TRACE(m.name + " leaf=" + leaf);
+            const KdBuildParams median = kdtree_build_params(parse_spec(std::string("kdtree:split=median,leaf=") + leaf));
+            const KdBuildParams mom = kdtree_build_params(parse_spec(std::string("kdtree:split=mom,leaf=") + leaf));
+            const KdTreeData a = build_kdtree(m.mesh, median), b = build_kdtree(m.mesh, mom);
+            EXPECT_GT(a.nodes.size(), 10u);
+            EXPECT_TRUE(a.nodes == b.nodes);
+            EXPECT_TRUE(a.prims == b.prims);
+        }
+    }
+}
+
+// --- median of medians -------------------------------------------------------
+
+void check_selection(std::vector<int> values, const char* what) {
+    SCOPED_TRACE(what);
+    std::vector<int> sorted = values;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t k : {std::size_t(0), values.size() / 3, values.size() / 2, values.size() - 1}) {
+        if (k >= values.size()) continue;
+        std::vector<int> v = values;
+        median_of_medians_select(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
+        ASSERT_EQ(v[k], sorted[k]) << "n " << values.size() << " k " << k;
+        for (std::size_t i = 0; i < k; ++i) ASSERT_LE(v[i], v[k]);
+        for (std::size_t i = k + 1; i < v.size(); ++i) ASSERT_GE(v[i], v[k]);
+        std::vector<int> multiset = v;
+        std::sort(multiset.begin(), multiset.end());
+        ASSERT_EQ(multiset, sorted);  // a permutation of the input
+    }
+}
+
+TEST(MedianOfMedians, SelectsLikeSorting) {
+    Random rng(7);
+    for (std::size_t n : {1u, 2u, 5u, 6u, 11u, 26u, 125u, 1000u, 10007u}) {
+        std::vector<int> random(n), few_values(n), ascending(n), equal(n, 42);
+        for (std::size_t i = 0; i < n; ++i) {
+            random[i] = int(rng.next_u64() % 1000000);
+            few_values[i] = int(rng.next_u64() % 3);
+        }
+        std::iota(ascending.begin(), ascending.end(), -int(n) / 2);
+        std::vector<int> descending(ascending.rbegin(), ascending.rend());
+        check_selection(random, "random");
+        check_selection(few_values, "three distinct values");
+        check_selection(ascending, "sorted");
+        check_selection(descending, "reverse sorted");
+        check_selection(equal, "all equal");
+    }
+}
+
+TEST(MedianOfMedians, MatchesNthElementWithAComparator) {
+    Random rng(8);
+    std::vector<std::pair<float, int>> items(3001);
+    for (std::size_t i = 0; i < items.size(); ++i) items[i] = {float(rng.next_u64() % 50), int(i)};
+    const auto by_key_then_index = [](const auto& a, const auto& b) {
+        return a.first > b.first || (a.first == b.first && a.second < b.second);  // descending keys
+    };
+    for (std::size_t k : {0u, 1u, 1500u, 2999u, 3000u}) {
+        auto a = items, b = items;
+        median_of_medians_select(a.begin(), a.begin() + std::ptrdiff_t(k), a.end(), by_key_then_index);
+        std::nth_element(b.begin(), b.begin() + std::ptrdiff_t(k), b.end(), by_key_then_index);
+        EXPECT_EQ(a[k], b[k]) << "k " << k;
+    }
+    std::vector<int> empty;
+    median_of_medians_select(empty.begin(), empty.end(), empty.end());  // nth == last: nothing to do
+}
+
+// --- edge cases --------------------------------------------------------------
+
+TEST(KdTree, EmptyMeshHitsNothing) {
+    const Mesh empty;
+    for (const char* split : splits) {
+        const auto accel = make_accelerator(kd_spec(split), empty);
+        const Ray r{{0, 0, 1}, {0, 0, -1}};
+        Hit h;
+        std::uint8_t o = 1;
+        accel->intersect(std::span(&r, 1), std::span(&h, 1));
+        accel->occluded(std::span(&r, 1), std::span(&o, 1));
+        EXPECT_FALSE(h.found());
+        EXPECT_EQ(o, 0);
+        EXPECT_EQ(accel->stats().nodes, 1u);
+    }
+}
+
+TEST(KdTree, OneTriangleClosedForm) {
+    const Mesh one({{0, 0, 0}, {4, 0, 0}, {0, 4, 0}}, {{0, 1, 2}});
+    for (const char* split : splits) {
+        for (const char* kernel : kernels) {
+            const auto accel = make_accelerator(kd_spec(split, kernel), one);
+            // From z = 3 straight down at (1, 1): t = 3/2 with |d| = 2; u = v = 1/4.
+            const Ray rays[] = {{{1, 1, 3}, {0, 0, -2}}, {{5, 5, 3}, {0, 0, -2}}};
+            Hit h[2];
+            accel->intersect(rays, h);
+            EXPECT_EQ(h[0].prim, 0);
+            EXPECT_FLOAT_EQ(h[0].t, 1.5f);
+            EXPECT_NEAR(h[0].u, 0.25f, 1e-6f);
+            EXPECT_NEAR(h[0].v, 0.25f, 1e-6f);
+            EXPECT_FALSE(h[1].found());
+        }
+    }
+}
+
+/// A flat square of 2 * 20 * 20 triangles in the plane z = 0: the root cell
+/// has zero thickness.
+Mesh flat_grid() {
+    std::vector<Vec3f> v;
+    std::vector<TriangleIndices> t;
+    const int n = 20;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) v.push_back({float(i) / n, float(j) / n, 0});
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const std::uint32_t a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = a + n + 1, d = c + 1;
+            t.push_back({a, b, d});
+            t.push_back({a, d, c});
+        }
+    return Mesh(std::move(v), std::move(t));
+}
+
+TEST(KdTree, FlatSceneAlongAndThroughItsPlane) {
+    const Mesh flat = flat_grid();
+    Random rng(9);
+    std::vector<Ray> rays;
+    for (int i = 0; i < 300; ++i) {
+        const float x = float(rng.uniform(-0.2, 1.2)), y = float(rng.uniform(-0.2, 1.2));
+        const float dx = float(rng.normal()), dy = float(rng.normal());
+        rays.push_back({{x, y, 0}, {dx, dy, 0}});                       // inside the plane
+        rays.push_back({{x, y, 1}, {0, 0, -1}});                        // straight down
+        rays.push_back({{x, y, 0}, {0, 0, i % 2 ? 1.0f : -1.0f}});      // starting on it
+        rays.push_back({{x, y, 0.5f}, {dx, dy, -float(rng.uniform())}}); // obliquely down
+    }
+    for (const char* split : splits)
+        for (const char* kernel : kernels) expect_same_as_brute(flat, rays, split, kernel);
+
+    // Straight down onto the square at (x, y): hit at t = 1, exactly.
+    const auto accel = make_accelerator(kd_spec("sah"), flat);
+    for (std::size_t i = 1; i < rays.size(); i += 4) {
+        const Vec3f o = rays[i].org;
+        Hit h;
+        accel->intersect(std::span(&rays[i], 1), std::span(&h, 1));
+        const bool over = o.x >= 0 && o.x <= 1 && o.y >= 0 && o.y <= 1;
+        if (over) {
+            EXPECT_EQ(h.t, 1.0f) << o.x << " " << o.y;
+        } else if (o.x < -1e-3f || o.x > 1.001f || o.y < -1e-3f || o.y > 1.001f) {
+            EXPECT_FALSE(h.found()) << o.x << " " << o.y;
+        }
+    }
+}
+
+TEST(KdTree, TmaxBeforeTheFirstHitMisses) {
+    const Mesh& sphere = test_meshes()[0].mesh;
+    std::vector<Ray> rays = test_rays(sphere, 400, 13);
+    const auto brute = make_accelerator("brute:kernel=mt64", sphere);
+    const std::vector<Hit> full = closest_hits(*brute, rays);
+    std::vector<Ray> short_rays, long_rays;
+    std::vector<std::int32_t> hit_prims;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        if (!full[i].found() || full[i].t <= 0) continue;
+        Ray r = rays[i];
+        r.tmax = full[i].t * 0.999f;
+        short_rays.push_back(r);
+        hit_prims.push_back(full[i].prim);
+        r.tmax = full[i].t * 1.001f;
+        long_rays.push_back(r);
+    }
+    ASSERT_GT(short_rays.size(), 100u);
+    for (const char* split : splits) {
+        const auto tree = make_accelerator(kd_spec(split), sphere);
+        const std::vector<Hit> s = closest_hits(*tree, short_rays), e = closest_hits(*tree, long_rays);
+        const std::vector<std::uint8_t> s_any = any_hits(*tree, short_rays), e_any = any_hits(*tree, long_rays);
+        for (std::size_t i = 0; i < short_rays.size(); ++i) {
+            EXPECT_FALSE(s[i].found()) << split << " ray " << i;
+            EXPECT_EQ(s_any[i], 0) << split << " ray " << i;
+            EXPECT_EQ(e[i].prim, hit_prims[i]) << split << " ray " << i;
+            EXPECT_EQ(e_any[i], 1) << split << " ray " << i;
+        }
+    }
+}
+
+TEST(KdTree, AxisAlignedRaysWithSignedZeros) {
+    const Mesh& sphere = test_meshes()[0].mesh;
+    Random rng(10);
+    std::vector<Ray> rays;
+    for (int i = 0; i < 200; ++i) {
+        const Vec3f o{float(rng.uniform(-1.3, 1.3)), float(rng.uniform(-1.3, 1.3)), float(rng.uniform(-1.3, 1.3))};
+        for (int axis = 0; axis < 3; ++axis)
+            for (float sign : {1.0f, -1.0f}) {
+                Vec3f d{(i & 1) ? -0.0f : 0.0f, (i & 2) ? -0.0f : 0.0f, (i & 4) ? -0.0f : 0.0f};
+                d[axis] = sign;
+                rays.push_back({o, d});
+            }
+    }
+    for (const char* split : splits)
+        for (const char* kernel : kernels) expect_same_as_brute(sphere, rays, split, kernel);
+}
+
+TEST(KdTree, OriginsOnSplitPlanes) {
+    for (const NamedMesh& m : test_meshes()) {
+        for (const char* split : splits) {
+            SCOPED_TRACE(m.name + " " + split);
+            const KdTreeData tree = build_kdtree(m.mesh, kdtree_build_params(parse_spec(kd_spec(split))));
+            std::vector<Ray> rays;
+            Random rng(14);
+            const std::vector<Ray> base = test_rays(m.mesh, 100, 15);
+            for (std::size_t i = 0; i < tree.nodes.size() && rays.size() < 1200; i += 7) {
+                const KdNode node = tree.nodes[i];
+                if (node.is_leaf()) continue;
+                const int a = node.axis();
+                for (int j = 0; j < 4; ++j) {
+                    Ray r = base[rng.next_u64() % base.size()];
+                    r.org[a] = node.split();
+                    // In the plane (+-0), and leaving it either way.
+                    r.dir[a] = j == 0 ? 0.0f : j == 1 ? -0.0f : j == 2 ? 0.5f : -0.5f;
+                    rays.push_back(r);
+                }
+            }
+            ASSERT_GT(rays.size(), 100u);
+            for (const char* kernel : kernels) expect_same_as_brute(m.mesh, rays, split, kernel);
+        }
+    }
+}
+
+TEST(KdTree, BadParametersAreNamed) {
+    for (const char* bad : {"kdtree:split=middle", "kdtree:empty=1.5", "kdtree:leaf=0", "kdtree:depth=99",
+                            "kdtree:ci=abc", "kdtree:cost=3"}) {
+        try {
+            parse_spec(bad);
+            ADD_FAILURE() << bad << " was accepted";
+        } catch (const SpecError& e) {
+            const std::string key = std::string(bad).substr(7, std::string(bad).find('=') - 7);
+            EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+        }
+    }
+}
+
+}  // namespace
