@@ -37,9 +37,13 @@ struct MollerTrumbore {
         if (!(u >= Real(0) && u <= Real(1))) return false;
         const Real v = -dot(rr, e1) * inv_den;
         if (!(v >= Real(0) && u + v <= Real(1))) return false;
-        const Real t = dot(c, ng) * inv_den;
-        if (!(t >= Real(tmin) && t <= Real(tmax))) return false;
-        hit = {float(t), float(u), float(v)};
+        // The range test is on the float t that is reported: in double, two
+        // hits that round to the same float t would otherwise pass or fail
+        // depending on which triangle set tmax first, and the tie rule would
+        // then depend on the order a structure tests triangles in.
+        const float t = float(dot(c, ng) * inv_den);
+        if (!(t >= tmin && t <= tmax)) return false;
+        hit = {t, float(u), float(v)};
         return true;
     }
 };

@@ -73,9 +73,11 @@ struct WatertightT {
 
         const Real az = r.sz * a[r.kz], bz = r.sz * b[r.kz], cz = r.sz * c[r.kz];
         const Real inv_det = Real(1) / det;
-        const Real t = (u * az + v * bz + w * cz) * inv_det;
-        if (!(t >= Real(tmin) && t <= Real(tmax))) return false;
-        hit = {float(t), float(v * inv_det), float(w * inv_det)};
+        // Range test on the reported float t (see moller_trumbore.h): keeps
+        // the tie rule independent of the order triangles are tested in.
+        const float t = float((u * az + v * bz + w * cz) * inv_det);
+        if (!(t >= tmin && t <= tmax)) return false;
+        hit = {t, float(v * inv_det), float(w * inv_det)};
         return true;
     }
 };
