@@ -30,7 +30,7 @@ bool same_mesh(const Mesh& a, const Mesh& b) { return a.vertices() == b.vertices
 
 Vec3d to_double(const Vec3f& v) { return Vec3d(v); }
 
-// The error message of `f`, which must throw GeneratorError.
+// The message of the `Error` that `f` must throw.
 template <class Error, class F>
 std::string error_of(F&& f) {
     try {
