@@ -8,6 +8,7 @@
 #include "bvh/builder.h"
 #include "bvh/bvh_spec.h"
 #include "bvh/leaf_triangles.h"
+#include "bvh/slab_test.h"
 #include "bvh/top_down.h"
 #include "core/stats.h"
 
@@ -61,10 +62,10 @@ private:
     template <bool Robust, bool AnyHit, class Count>
     bool traverse(const Ray& ray, Hit& best, Count& count) const {
         if (nodes_.empty()) return false;
-        const BoxRay box_ray(ray);
+        const SlabRay slab_ray(ray);
         const typename Kernel::RayData kernel_ray = Kernel::prepare(ray);
         float tnear;
-        if (!slab_intersect<Robust>(box_ray, nodes_[0].bounds, ray.tmin, best.t, tnear)) return false;
+        if (!slab_test<Robust>(slab_ray, box_lanes(nodes_[0].bounds), ray.tmin, best.t, tnear)) return false;
 
         struct Pending {
             std::uint32_t node;
@@ -80,9 +81,13 @@ private:
             if (!node.is_leaf()) {
                 // Both children's slabs first, then the order.
                 std::uint32_t near = current + 1, far = node.index;
+                // The tree is latency bound: start fetching the children's
+                // right children (the left ones are adjacent) while testing.
+                for (const std::uint32_t child : {near, far})
+                    if (!nodes_[child].is_leaf()) __builtin_prefetch(&nodes_[nodes_[child].index]);
                 float t_near, t_far;
-                const bool hit_near = slab_intersect<Robust>(box_ray, nodes_[near].bounds, ray.tmin, best.t, t_near);
-                const bool hit_far = slab_intersect<Robust>(box_ray, nodes_[far].bounds, ray.tmin, best.t, t_far);
+                const bool hit_near = slab_test<Robust>(slab_ray, box_lanes(nodes_[near].bounds), ray.tmin, best.t, t_near);
+                const bool hit_far = slab_test<Robust>(slab_ray, box_lanes(nodes_[far].bounds), ray.tmin, best.t, t_far);
                 if (hit_near && hit_far) {
                     if (t_far < t_near) std::swap(near, far), std::swap(t_near, t_far);
                     stack[size++] = {far, t_far};
