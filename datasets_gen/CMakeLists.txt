@@ -1,5 +1,6 @@
 add_library(datasets_gen STATIC
   mesh_io.cpp
+  scene_cache.cpp
   rays/ray_io.cpp
   generators/registry.cpp
   generators/sphere.cpp

@@ -1,10 +1,23 @@
 # The harness as a library (so tests can drive it) plus the thin executable.
 add_library(raybench_harness STATIC
   trace.cpp
+  accuracy.cpp
+  context.cpp
+  bench/sweep.cpp
+  bench/run.cpp
+  bench/merge.cpp
 )
 target_include_directories(raybench_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raybench_harness PUBLIC accels datasets_gen TBB::tbb nlohmann_json::nlohmann_json
-                      fmt::fmt)
+                      fmt::fmt benchmark::benchmark tomlplusplus::tomlplusplus OpenSSL::Crypto)
+
+# What a result file's context says about the build that produced it.
+get_directory_property(raybench_compile_options COMPILE_OPTIONS)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" raybench_build_type_upper)
+string(JOIN " " raybench_cxx_flags ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${raybench_build_type_upper}}
+       ${raybench_compile_options})
+set_source_files_properties(context.cpp PROPERTIES COMPILE_DEFINITIONS
+  "RAYBENCH_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";RAYBENCH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";RAYBENCH_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";RAYBENCH_CXX_FLAGS=\"${raybench_cxx_flags}\";RAYBENCH_CGAL_VERSION=\"${CGAL_VERSION}\"")
 
 add_executable(raybench
   main.cpp
@@ -12,5 +25,6 @@ add_executable(raybench
   cli/gen.cpp
   cli/rays.cpp
   cli/trace.cpp
+  cli/bench.cpp
 )
 target_link_libraries(raybench PRIVATE raybench_harness CLI11::CLI11)

@@ -13,12 +13,16 @@ int main(int argc, char** argv) {
     raybench::cli::add_gen(app);
     raybench::cli::add_rays(app);
     raybench::cli::add_trace(app);
+    raybench::cli::add_bench(app);
+    raybench::cli::add_merge(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
         return app.exit(e);
+    } catch (const CLI::RuntimeError& e) {
+        return e.get_exit_code();  // a command that reported its own failure
     } catch (const CLI::ParseError& e) {
         // CLI11 has an exit code per error class; the contract is 1 for all.
         std::cerr << "raybench: error: " << e.what() << "\n";

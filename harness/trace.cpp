@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <chrono>
 #include <stdexcept>
@@ -38,19 +37,24 @@ Query parse_query(const std::string& text) {
     throw std::invalid_argument("unknown query '" + text + "', expected closest or any");
 }
 
-TraceResult trace(const Accelerator& accel, std::span<const Ray> rays, Query query, int threads) {
-    TraceResult r{query, {}, {}, 0};
-    if (query == Query::closest)
+Tracer::Tracer(int threads)
+    : threads_(std::max(threads, 1)), arena_(threads_ > 1 ? std::make_unique<tbb::task_arena>(threads_) : nullptr) {}
+
+void Tracer::trace(const Accelerator& accel, std::span<const Ray> rays, Query query, TraceResult& r) {
+    r.query = query;
+    if (query == Query::closest) {
         r.hits.resize(rays.size());
-    else
+        r.occluded.clear();
+    } else {
         r.occluded.resize(rays.size());
+        r.hits.clear();
+    }
 
     const auto start = std::chrono::steady_clock::now();
-    if (threads <= 1) {
+    if (!arena_) {
         trace_range(accel, rays, r, 0, rays.size());
     } else {
-        tbb::task_arena arena(threads);
-        arena.execute([&] {
+        arena_->execute([&] {
             tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), batch_size),
                               [&](const tbb::blocked_range<std::size_t>& range) {
                                   trace_range(accel, rays, r, range.begin(), range.end());
@@ -58,7 +62,6 @@ TraceResult trace(const Accelerator& accel, std::span<const Ray> rays, Query que
         });
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return r;
 }
 
 void write_hits(const TraceResult& result, const std::string& path) {

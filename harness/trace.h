@@ -1,7 +1,10 @@
 #pragma once
 // Tracing a batch of rays through an accelerator, timed, on T threads, and
 // writing the HITS file of DESIGN.md.
+#include <tbb/task_arena.h>
+
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -19,10 +22,27 @@ struct TraceResult {
     double seconds = 0;  ///< wall time of the tracing alone
 };
 
-/// Traces `rays` in batches. With threads > 1, batches go to a TBB arena of
-/// that many threads; every tracing thread runs with flush-to-zero and
-/// denormals-are-zero, whatever the structure.
-TraceResult trace(const Accelerator& accel, std::span<const Ray> rays, Query query, int threads = 1);
+/// Traces batches of rays on a fixed number of threads. The thread pool (a
+/// TBB arena) and the result buffers are made once and reused, so repeated
+/// timed traces measure the structure, not the set-up. Every tracing thread
+/// runs with flush-to-zero and denormals-are-zero, whatever the structure.
+class Tracer {
+public:
+    explicit Tracer(int threads = 1);
+
+    /// Answers `query` for every ray into `result` (resized only if needed).
+    void trace(const Accelerator& accel, std::span<const Ray> rays, Query query, TraceResult& result);
+    TraceResult trace(const Accelerator& accel, std::span<const Ray> rays, Query query) {
+        TraceResult r;
+        trace(accel, rays, query, r);
+        return r;
+    }
+    int threads() const { return threads_; }
+
+private:
+    int threads_;
+    std::unique_ptr<tbb::task_arena> arena_;  ///< null for one thread: trace on the caller's
+};
 
 /// Writes `ray,hit,t,prim,u,v` atomically. For any-hit queries only `hit` is
 /// known; t, prim, u and v are left empty.

@@ -9,5 +9,7 @@ void add_list(CLI::App& app);
 void add_gen(CLI::App& app);
 void add_rays(CLI::App& app);
 void add_trace(CLI::App& app);
+void add_bench(CLI::App& app);
+void add_merge(CLI::App& app);
 
 }  // namespace raybench::cli

@@ -49,7 +49,7 @@ void run(const TraceOptions& o) {
     const Mesh mesh = read_mesh(o.mesh);
     const std::vector<Ray> rays = read_rays(o.rays);
     const auto accel = make_accelerator(o.accel, mesh, BuildOptions{o.threads});
-    const TraceResult result = trace(*accel, rays, query, o.threads);
+    const TraceResult result = Tracer(o.threads).trace(*accel, rays, query);
     write_hits(result, o.out);
     if (!o.stats.empty()) write_stats(*accel, result, rays.size(), o.threads, o.stats);
     std::cerr << accel->spec() << ": " << rays.size() << " rays in " << result.seconds << " s ("

@@ -1,0 +1,290 @@
+// A sweep, expanded, becomes one Google Benchmark entry per combination.
+// What is timed is only the tracing of the scene's rays (wall time, all
+// threads); the build is timed apart, over its own repetitions, and the
+// counting traversal and the accuracy check run outside the timed loop.
+#include "bench/run.h"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <regex>
+#include <unistd.h>
+
+#include "accuracy.h"
+#include "bench/sweep.h"
+#include "context.h"
+#include "generators/generator.h"
+#include "mesh_io.h"
+#include "rays/ray_kinds.h"
+#include "scene_cache.h"
+#include "trace.h"
+
+namespace raybench {
+
+Shard Shard::parse(const std::string& text) {
+    Shard s;
+    char slash = 0, extra = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &s.index, &slash, &s.count, &extra) != 3 || slash != '/' ||
+        s.count < 1 || s.index < 1 || s.index > s.count)
+        throw std::invalid_argument("--shard '" + text + "': expected i/N with 1 <= i <= N");
+    return s;
+}
+
+namespace {
+
+/// A scene at one size, with its rays and the reference's answers to them.
+struct PreparedScene {
+    Mesh mesh;
+    std::vector<Ray> rays;
+    std::vector<Hit> reference_hits;
+    std::vector<std::uint8_t> reference_occluded;
+};
+
+std::string mesh_description(const SceneSpec& s, std::size_t tris) {
+    std::string d = "mesh v1";
+    if (!s.mesh.empty()) {
+        // A file is identified by its path, size and modification time.
+        const auto size = std::filesystem::file_size(s.mesh);
+        const auto mtime = std::filesystem::last_write_time(s.mesh).time_since_epoch().count();
+        return d + "|file=" + std::filesystem::absolute(s.mesh).string() + "|size=" + std::to_string(size) +
+               "|mtime=" + std::to_string(mtime);
+    }
+    d += "|generator=" + s.generator + "|tris=" + std::to_string(tris) + "|seed=" + std::to_string(s.seed);
+    for (const auto& [k, v] : s.set) d += "|" + k + "=" + v;
+    return d;
+}
+
+PreparedScene prepare(SceneCache& cache, const SceneSpec& s, std::size_t tris) {
+    PreparedScene p;
+    const std::string md = mesh_description(s, tris);
+    p.mesh = s.mesh.empty() ? cache.mesh(md, [&] { return generate(s.generator, tris, s.seed, s.set); })
+                            : read_mesh(s.mesh);
+    const std::string rd = md + "|rays=" + s.rays + "|count=" + std::to_string(s.ray_count) + "|seed=" +
+                           std::to_string(s.seed);
+    p.rays = cache.rays(rd, [&] { return generate_rays(s.rays, p.mesh, s.ray_count, s.seed); });
+    // The reference is built only if one of its answers is not cached yet.
+    std::unique_ptr<Accelerator> reference;
+    auto ref = [&]() -> const Accelerator& {
+        if (!reference) reference = make_accelerator(reference_spec, p.mesh);
+        return *reference;
+    };
+    Tracer tracer(1);
+    const std::string hd = rd + "|reference=" + reference_spec;
+    p.reference_hits = cache.hits(hd + "|closest", [&] { return tracer.trace(ref(), p.rays, Query::closest).hits; });
+    p.reference_occluded =
+        cache.flags(hd + "|any", [&] { return tracer.trace(ref(), p.rays, Query::any).occluded; });
+    return p;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string clock_text(double seconds) {
+    const long s = long(seconds + 0.5);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+    return buf;
+}
+
+/// Runs the cases one after another, keeping only the current case's
+/// structure (and the current scene) in memory.
+class BenchRunner {
+public:
+    BenchRunner(const Sweep& sweep, std::vector<BenchCase> cases, SceneCache& cache)
+        : sweep_(sweep), cases_(std::move(cases)), cache_(cache), start_(std::chrono::steady_clock::now()) {}
+
+    void register_all() {
+        for (std::size_t i = 0; i < cases_.size(); ++i)
+            // Repetitions and min_time go in as global flags (see run_bench):
+            // set per benchmark, Google Benchmark would append them to the
+            // names, which must stay `scene/tris/rays/spec/query/threads`.
+            benchmark::RegisterBenchmark(cases_[i].name().c_str(), [this, i](benchmark::State& st) { run(i, st); })
+                ->Unit(benchmark::kMillisecond);
+    }
+
+    bool failed() const { return failed_; }
+
+private:
+    /// Everything about the current case that is measured once.
+    struct CaseState {
+        std::unique_ptr<Accelerator> accel;
+        double build_seconds = 0;
+        TraversalCounts counts;
+        bool counted = false;
+        AccuracyMetrics accuracy;
+        std::string error;
+    };
+
+    const PreparedScene& scene_for(const BenchCase& c) {
+        const auto key = std::make_pair(c.scene, c.tris);
+        if (scene_key_ != key) {
+            scene_.reset();  // free the old scene before making the new one
+            scene_ = std::make_unique<PreparedScene>(prepare(cache_, *c.scene, c.tris));
+            scene_key_ = key;
+        }
+        return *scene_;
+    }
+
+    void start_case(std::size_t i) {
+        const BenchCase& c = cases_[i];
+        progress(i);
+        current_ = i;
+        state_ = CaseState{};
+        try {
+            const PreparedScene& s = scene_for(c);
+            std::vector<double> builds;
+            for (int r = 0; r < sweep_.build_repetitions; ++r) {
+                state_.accel.reset();
+                state_.accel = make_accelerator(c.accel, s.mesh, BuildOptions{c.threads});
+                builds.push_back(state_.accel->stats().build_seconds);
+            }
+            state_.build_seconds = median(builds);
+            state_.counted = state_.accel->count(s.rays, c.query, state_.counts);
+            Tracer tracer(c.threads);
+            const TraceResult r = tracer.trace(*state_.accel, s.rays, c.query);
+            state_.accuracy = c.query == Query::closest ? compare_closest(s.reference_hits, r.hits)
+                                                        : compare_any(s.reference_occluded, r.occluded);
+        } catch (const std::exception& e) {
+            state_.error = e.what();
+            failed_ = true;
+        }
+    }
+
+    void run(std::size_t i, benchmark::State& st) {
+        if (current_ != i) start_case(i);
+        if (!state_.error.empty()) {
+            st.SkipWithError(state_.error.c_str());
+            for (auto _ : st) {
+            }
+            return;
+        }
+        const BenchCase& c = cases_[i];
+        const PreparedScene& s = *scene_;
+        Tracer tracer(c.threads);
+        TraceResult result;
+        double wall = 0;
+        for (auto _ : st) {
+            tracer.trace(*state_.accel, s.rays, c.query, result);
+            wall += result.seconds;
+            benchmark::DoNotOptimize(result.hits.data());
+            benchmark::DoNotOptimize(result.occluded.data());
+        }
+        const BuildStats& b = state_.accel->stats();
+        const double tris = double(s.mesh.size());
+        // From the wall time of the traces themselves: Google Benchmark's
+        // rate counters divide by the main thread's CPU time, which is wrong
+        // for multi-threaded traces and on a loaded machine.
+        st.counters["rays_per_second"] = wall > 0 ? double(s.rays.size()) * double(st.iterations()) / wall : 0.0;
+        st.counters["rays"] = double(s.rays.size());
+        st.counters["triangles"] = tris;
+        st.counters["threads"] = c.threads;
+        st.counters["build_seconds"] = state_.build_seconds;
+        st.counters["memory_bytes"] = double(b.memory_bytes + b.geometry_bytes);
+        st.counters["structure_bytes"] = double(b.memory_bytes);
+        st.counters["bytes_per_triangle"] = tris > 0 ? double(b.memory_bytes + b.geometry_bytes) / tris : 0.0;
+        if (state_.counted) {
+            st.counters["nodes_per_ray"] = state_.counts.nodes_per_ray();
+            st.counters["tris_per_ray"] = state_.counts.triangles_per_ray();
+        }
+        if (b.sah_cost >= 0) st.counters["sah_cost"] = b.sah_cost;
+        const AccuracyMetrics& a = state_.accuracy;
+        st.counters["misses"] = double(a.misses);
+        st.counters["false_hits"] = double(a.false_hits);
+        st.counters["wrong_prim"] = double(a.wrong_prim);
+        st.counters["max_rel_t_error"] = a.max_rel_t_error;
+        st.counters["p99_rel_t_error"] = a.p99_rel_t_error;
+        st.SetLabel(state_.accel->spec());
+    }
+
+    void progress(std::size_t i) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        std::string eta = "?";
+        if (i > 0) eta = clock_text(elapsed / double(i) * double(cases_.size() - i));
+        std::cerr << (isatty(STDERR_FILENO) ? "\r\033[K" : "") << "[" << i + 1 << "/" << cases_.size() << " "
+                  << clock_text(elapsed) << " elapsed, ~" << eta << " left] " << cases_[i].name()
+                  << (isatty(STDERR_FILENO) ? "" : "\n") << std::flush;
+    }
+
+    const Sweep& sweep_;
+    std::vector<BenchCase> cases_;
+    SceneCache& cache_;
+    std::chrono::steady_clock::time_point start_;
+    std::size_t current_ = std::size_t(-1);
+    CaseState state_;
+    std::unique_ptr<PreparedScene> scene_;
+    std::pair<const SceneSpec*, std::size_t> scene_key_{nullptr, 0};
+    bool failed_ = false;
+};
+
+std::vector<BenchCase> select(const Sweep& sweep, const BenchOptions& o) {
+    std::vector<BenchCase> all = expand(sweep);
+    std::vector<BenchCase> out;
+    const std::regex filter(o.filter.empty() ? ".*" : o.filter);
+    // Shards cut the full expansion (before the filter), so the shards of a
+    // sweep are disjoint and together cover it whatever the filter.
+    for (std::size_t i = 0; i < all.size(); ++i)
+        if (int(i % std::size_t(o.shard.count)) == o.shard.index - 1 && std::regex_search(all[i].name(), filter))
+            out.push_back(all[i]);
+    return out;
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& o) {
+    Sweep sweep = load_sweep(o.config);
+    if (o.threads) sweep.threads = {*o.threads};
+    std::vector<BenchCase> cases;
+    try {
+        cases = select(sweep, o);
+    } catch (const std::regex_error& e) {
+        throw std::invalid_argument("--filter '" + o.filter + "': " + e.what());
+    }
+    if (cases.empty()) throw std::invalid_argument(o.config + ": no benchmark matches the filter and shard");
+
+    SceneCache cache(o.cache_dir.empty() ? SceneCache::default_dir() : std::filesystem::path(o.cache_dir));
+    for (const auto& [key, value] : run_context()) benchmark::AddCustomContext(key, value);
+    benchmark::AddCustomContext("sweep_file", o.config);
+    benchmark::AddCustomContext("sweep_sha256", sweep.sha256);
+    benchmark::AddCustomContext("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count));
+    benchmark::AddCustomContext("raybench_reference", reference_spec);
+
+    // Google Benchmark writes its JSON to a temporary file beside the target;
+    // only a finished run renames it into place.
+    std::string temp;
+    std::vector<std::string> args = {"raybench", "--benchmark_repetitions=" + std::to_string(sweep.repetitions),
+                                     "--benchmark_min_time=" + std::to_string(sweep.min_time)};
+    if (!o.out.empty()) {
+        temp = o.out + ".tmp" + std::to_string(::getpid());
+        args.push_back("--benchmark_out=" + temp);
+        args.push_back("--benchmark_out_format=json");
+    }
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    int argc = int(argv.size());
+    benchmark::Initialize(&argc, argv.data());
+
+    BenchRunner runner(sweep, std::move(cases), cache);
+    runner.register_all();
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    std::cerr << (isatty(STDERR_FILENO) ? "\r\033[K" : "") << "done\n";
+    if (!temp.empty()) {
+        if (runner.failed()) {
+            std::remove(temp.c_str());
+            std::cerr << "raybench: error: some benchmarks failed (see above); " << o.out << " not written\n";
+            return 1;
+        }
+        std::filesystem::rename(temp, o.out);
+    }
+    return runner.failed() ? 1 : 0;
+}
+
+}  // namespace raybench

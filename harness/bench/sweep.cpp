@@ -1,0 +1,261 @@
+// The only translation unit that includes toml++ (header-only and slow to
+// compile).
+#include "bench/sweep.h"
+
+#include <openssl/evp.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "generators/generator.h"
+#include "rays/ray_kinds.h"
+#include "spec.h"
+
+namespace raybench {
+namespace {
+
+std::string sha256_hex(const std::string& bytes) {
+    unsigned char digest[EVP_MAX_MD_SIZE];
+    unsigned int len = 0;
+    EVP_Digest(bytes.data(), bytes.size(), digest, &len, EVP_sha256(), nullptr);
+    std::string hex;
+    for (unsigned i = 0; i < len; ++i) {
+        static const char* digits = "0123456789abcdef";
+        hex += digits[digest[i] >> 4];
+        hex += digits[digest[i] & 15];
+    }
+    return hex;
+}
+
+/// Builds "sweep.toml:12: message" errors from a node's position.
+class Reporter {
+public:
+    explicit Reporter(std::string path) : path_(std::move(path)) {}
+
+    [[noreturn]] void fail(const toml::source_region& where, const std::string& message) const {
+        std::ostringstream out;
+        out << path_;
+        if (where.begin.line) out << ":" << where.begin.line;
+        out << ": " << message;
+        throw SweepError(out.str());
+    }
+
+    void only_keys(const toml::table& table, const std::set<std::string>& allowed, const std::string& where) const {
+        for (auto&& [key, value] : table) {
+            if (allowed.count(std::string(key.str()))) continue;
+            std::string list;
+            for (const std::string& k : allowed) list += (list.empty() ? "" : ", ") + k;
+            fail(key.source(), "unknown key '" + std::string(key.str()) + "' in " + where + ", expected one of " + list);
+        }
+    }
+
+    template <class T>
+    T get(const toml::table& table, const std::string& key, const std::string& type, const T& fallback) const {
+        const toml::node* node = table.get(key);
+        if (!node) return fallback;
+        if (auto v = node->value<T>()) return *v;
+        fail(node->source(), "'" + key + "' must be " + type);
+    }
+
+    /// A scalar or an array of scalars, as a list.
+    template <class T>
+    std::vector<T> list(const toml::table& table, const std::string& key, const std::string& type,
+                        std::vector<T> fallback) const {
+        const toml::node* node = table.get(key);
+        if (!node) return fallback;
+        std::vector<T> out;
+        if (const toml::array* arr = node->as_array()) {
+            for (const toml::node& item : *arr) {
+                auto v = item.value<T>();
+                if (!v) fail(item.source(), "every item of '" + key + "' must be " + type);
+                out.push_back(*v);
+            }
+            if (out.empty()) fail(node->source(), "'" + key + "' must not be empty");
+            return out;
+        }
+        if (auto v = node->value<T>()) return {*v};
+        fail(node->source(), "'" + key + "' must be " + type + " or a list of them");
+    }
+
+    const toml::source_region& where(const toml::table& table, const std::string& key) const {
+        const toml::node* node = table.get(key);
+        return node ? node->source() : table.source();
+    }
+
+private:
+    std::string path_;
+};
+
+std::string query_name(Query q) { return q == Query::closest ? "closest" : "any"; }
+
+void check_generator(const Reporter& r, const toml::table& t, const SceneSpec& s) {
+    const GeneratorInfo* info = nullptr;
+    std::string known;
+    for (const GeneratorInfo& g : generator_registry()) {
+        if (g.name == s.generator) info = &g;
+        known += (known.empty() ? "" : ", ") + g.name;
+    }
+    if (!info) r.fail(r.where(t, "generator"), "unknown generator '" + s.generator + "', expected one of " + known);
+    const toml::table* set = t.get_as<toml::table>("set");
+    for (const auto& [key, value] : s.set) {
+        const GeneratorParam* param = nullptr;
+        std::string keys;
+        for (const GeneratorParam& p : info->params) {
+            if (p.key == key) param = &p;
+            keys += (keys.empty() ? "" : ", ") + p.key;
+        }
+        const toml::node* node = set->get(key);
+        if (!param)
+            r.fail(node->source(), "unknown parameter '" + key + "' for generator '" + s.generator +
+                                       "', expected one of " + keys);
+        const double x = std::stod(value);
+        if (!(x >= param->min && x <= param->max)) {
+            std::ostringstream range;
+            range << "[" << param->min << ", " << param->max << "]";
+            r.fail(node->source(), "'" + key + "' = " + value + " is outside " + range.str());
+        }
+    }
+}
+
+SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesystem::path& folder) {
+    r.only_keys(t, {"name", "generator", "mesh", "tris", "set", "rays", "ray_count", "seed"}, "[[scene]]");
+    SceneSpec s;
+    s.name = r.get<std::string>(t, "name", "a string", "");
+    if (s.name.empty()) r.fail(t.source(), "[[scene]] needs a 'name'");
+    if (s.name.find('/') != std::string::npos) r.fail(r.where(t, "name"), "scene names may not contain '/'");
+    s.generator = r.get<std::string>(t, "generator", "a string", "");
+    s.mesh = r.get<std::string>(t, "mesh", "a string", "");
+    if (s.generator.empty() == s.mesh.empty())
+        r.fail(t.source(), "scene '" + s.name + "' needs exactly one of 'generator' and 'mesh'");
+    if (!s.mesh.empty()) {
+        if (t.get("tris")) r.fail(r.where(t, "tris"), "'tris' applies only to generated scenes");
+        if (t.get("set")) r.fail(r.where(t, "set"), "'set' applies only to generated scenes");
+        s.mesh = (folder / s.mesh).lexically_normal().string();
+        s.tris = {0};
+    } else {
+        for (std::int64_t n : r.list<std::int64_t>(t, "tris", "a positive integer", {10000})) {
+            if (n <= 0) r.fail(r.where(t, "tris"), "'tris' must be positive");
+            s.tris.push_back(std::size_t(n));
+        }
+        if (const toml::node* set = t.get("set")) {
+            const toml::table* table = set->as_table();
+            if (!table) r.fail(set->source(), "'set' must be a table of numbers, e.g. { bumps = 0.05 }");
+            for (auto&& [key, value] : *table) {
+                auto x = value.value<double>();
+                if (!x) r.fail(value.source(), "'" + std::string(key.str()) + "' in 'set' must be a number");
+                std::ostringstream text;
+                text.precision(17);
+                text << *x;
+                s.set[std::string(key.str())] = text.str();
+            }
+        }
+        check_generator(r, t, s);
+    }
+    s.rays = r.get<std::string>(t, "rays", "a string", s.rays);
+    bool known_kind = false;
+    std::string kinds;
+    for (const RayKindInfo& k : ray_kind_registry()) {
+        known_kind |= k.name == s.rays;
+        kinds += (kinds.empty() ? "" : ", ") + k.name;
+    }
+    if (!known_kind) r.fail(r.where(t, "rays"), "unknown ray kind '" + s.rays + "', expected one of " + kinds);
+    const std::int64_t count = r.get<std::int64_t>(t, "ray_count", "a positive integer", std::int64_t(s.ray_count));
+    if (count <= 0) r.fail(r.where(t, "ray_count"), "'ray_count' must be positive");
+    s.ray_count = std::size_t(count);
+    const std::int64_t seed = r.get<std::int64_t>(t, "seed", "a non-negative integer", 1);
+    if (seed < 0) r.fail(r.where(t, "seed"), "'seed' must be non-negative");
+    s.seed = std::uint64_t(seed);
+    return s;
+}
+
+}  // namespace
+
+std::string BenchCase::name() const {
+    return scene->name + "/" + std::to_string(tris) + "/" + scene->rays + "/" + accel + "/" + query_name(query) +
+           "/" + std::to_string(threads);
+}
+
+Sweep load_sweep(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw SweepError(path + ": cannot open sweep file");
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    const std::string text = bytes.str();
+
+    toml::table root;
+    try {
+        root = toml::parse(text, path);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream out;
+        out << path << ":" << e.source().begin.line << ": " << e.description();
+        throw SweepError(out.str());
+    }
+    const Reporter r(path);
+    r.only_keys(root, {"run", "scene"}, "the sweep file");
+
+    Sweep sweep;
+    sweep.path = path;
+    sweep.sha256 = sha256_hex(text);
+    const toml::table* run = root.get_as<toml::table>("run");
+    if (!run) r.fail(root.source(), "missing [run] table");
+    r.only_keys(*run, {"accels", "queries", "threads", "repetitions", "build_repetitions", "min_time"}, "[run]");
+    sweep.accels = r.list<std::string>(*run, "accels", "a spec string", {});
+    if (sweep.accels.empty()) r.fail(run->source(), "[run] needs 'accels'");
+    for (const std::string& spec : sweep.accels) {
+        try {
+            parse_spec(spec);
+        } catch (const SpecError& e) {
+            r.fail(r.where(*run, "accels"), std::string("accels: ") + e.what());
+        }
+    }
+    sweep.queries.clear();
+    for (const std::string& q : r.list<std::string>(*run, "queries", "\"closest\" or \"any\"", {"closest"})) {
+        if (q != "closest" && q != "any")
+            r.fail(r.where(*run, "queries"), "unknown query '" + q + "', expected closest or any");
+        sweep.queries.push_back(q == "closest" ? Query::closest : Query::any);
+    }
+    sweep.threads.clear();
+    for (std::int64_t t : r.list<std::int64_t>(*run, "threads", "a positive integer", {1})) {
+        if (t < 1 || t > 1024) r.fail(r.where(*run, "threads"), "'threads' must be in [1, 1024]");
+        sweep.threads.push_back(int(t));
+    }
+    sweep.repetitions = int(r.get<std::int64_t>(*run, "repetitions", "a positive integer", 5));
+    if (sweep.repetitions < 1) r.fail(r.where(*run, "repetitions"), "'repetitions' must be at least 1");
+    sweep.build_repetitions =
+        int(r.get<std::int64_t>(*run, "build_repetitions", "a positive integer", std::min(sweep.repetitions, 3)));
+    if (sweep.build_repetitions < 1)
+        r.fail(r.where(*run, "build_repetitions"), "'build_repetitions' must be at least 1");
+
+    sweep.min_time = r.get<double>(*run, "min_time", "a number of seconds", sweep.min_time);
+    if (!(sweep.min_time > 0 && sweep.min_time <= 60))
+        r.fail(r.where(*run, "min_time"), "'min_time' must be in (0, 60] seconds");
+
+    const toml::node* scenes = root.get("scene");
+    const toml::array* arr = scenes ? scenes->as_array() : nullptr;
+    if (!arr || arr->empty()) r.fail(root.source(), "the sweep needs at least one [[scene]]");
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    std::set<std::string> names;
+    for (const toml::node& node : *arr) {
+        const toml::table* t = node.as_table();
+        if (!t) r.fail(node.source(), "'scene' must be an array of tables ([[scene]])");
+        sweep.scenes.push_back(parse_scene(r, *t, folder));
+        if (!names.insert(sweep.scenes.back().name).second)
+            r.fail(t->source(), "scene name '" + sweep.scenes.back().name + "' used twice");
+    }
+    return sweep;
+}
+
+std::vector<BenchCase> expand(const Sweep& sweep) {
+    std::vector<BenchCase> cases;
+    for (const SceneSpec& scene : sweep.scenes)
+        for (std::size_t tris : scene.tris)
+            for (const std::string& accel : sweep.accels)
+                for (Query q : sweep.queries)
+                    for (int t : sweep.threads) cases.push_back({&scene, tris, accel, q, t});
+    return cases;
+}
+
+}  // namespace raybench

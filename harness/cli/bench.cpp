@@ -1,0 +1,40 @@
+// `raybench bench --config SWEEP.toml [--out RESULTS.json] [--filter REGEX]
+//                 [--threads T] [--shard i/N] [--cache DIR]`
+// `raybench merge A.json B.json ... --out ALL.json`
+#include <memory>
+
+#include "bench/merge.h"
+#include "bench/run.h"
+#include "commands.h"
+
+namespace raybench::cli {
+
+void add_bench(CLI::App& app) {
+    auto o = std::make_shared<BenchOptions>();
+    auto shard = std::make_shared<std::string>("1/1");
+    auto threads = std::make_shared<int>(0);
+    CLI::App* cmd = app.add_subcommand("bench", "Run a TOML sweep on Google Benchmark");
+    cmd->add_option("--config", o->config, "sweep file (.toml)")->required();
+    cmd->add_option("--out", o->out, "write Google Benchmark JSON results here");
+    cmd->add_option("--filter", o->filter, "only benchmarks whose name matches this regex");
+    cmd->add_option("--threads", *threads, "trace with T threads, replacing the sweep's list")->check(
+        CLI::Range(1, 1024));
+    cmd->add_option("--shard", *shard, "run the i-th of N disjoint parts (1 <= i <= N)")->capture_default_str();
+    cmd->add_option("--cache", o->cache_dir, "scene cache folder (default $RAYBENCH_CACHE or ~/.cache/raybench)");
+    cmd->callback([o, shard, threads] {
+        o->shard = Shard::parse(*shard);
+        if (*threads > 0) o->threads = *threads;
+        if (const int rc = run_bench(*o); rc != 0) throw CLI::RuntimeError(rc);
+    });
+}
+
+void add_merge(CLI::App& app) {
+    auto inputs = std::make_shared<std::vector<std::string>>();
+    auto out = std::make_shared<std::string>();
+    CLI::App* cmd = app.add_subcommand("merge", "Join the result files of a sweep's shards");
+    cmd->add_option("inputs", *inputs, "result files (.json)")->required();
+    cmd->add_option("--out", *out, "merged result file")->required();
+    cmd->callback([inputs, out] { merge_results(*inputs, *out); });
+}
+
+}  // namespace raybench::cli

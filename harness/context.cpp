@@ -1,0 +1,103 @@
+#include "context.h"
+
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include <OpenMesh/Core/System/config.h>
+
+#include "external/embree_accel.h"
+
+namespace raybench {
+namespace {
+
+std::string first_line_of(const char* command) {
+    std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command, "r"), pclose);
+    if (!pipe) return "";
+    char buf[256];
+    std::string out = fgets(buf, sizeof buf, pipe.get()) ? buf : "";
+    while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+    return out;
+}
+
+std::string cpuinfo_field(const std::string& field) {
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind(field, 0) == 0) {
+            const std::size_t colon = line.find(':');
+            if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+        }
+    return "unknown";
+}
+
+std::string memory_total() {
+    std::ifstream in("/proc/meminfo");
+    std::string key, value;
+    in >> key >> value;
+    return key == "MemTotal:" ? value + " kB" : "unknown";
+}
+
+std::string os_release() {
+    std::ifstream in("/etc/os-release");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("PRETTY_NAME=", 0) == 0) {
+            std::string v = line.substr(12);
+            if (v.size() >= 2 && v.front() == '"') v = v.substr(1, v.size() - 2);
+            return v;
+        }
+    utsname u{};
+    uname(&u);
+    return u.sysname;
+}
+
+std::string hex64(std::uint64_t h) {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+}  // namespace
+
+std::string cpu_model() { return cpuinfo_field("model name"); }
+
+std::string machine_fingerprint() {
+    // Memory is rounded to GiB so that the kernel's reserved pages moving a
+    // little between boots does not make a new machine.
+    std::istringstream mem(memory_total());
+    double kb = 0;
+    mem >> kb;
+    const std::string identity = cpu_model() + "|" + std::to_string(std::thread::hardware_concurrency()) + "|" +
+                                 std::to_string(long(kb / 1048576.0 + 0.5)) + "GiB|" + os_release();
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (unsigned char c : identity) h = (h ^ c) * 0x100000001b3ull;
+    return hex64(h);
+}
+
+std::vector<std::pair<std::string, std::string>> run_context() {
+    const std::string git = "git -C " RAYBENCH_SOURCE_DIR " ";
+    std::string commit = first_line_of((git + "rev-parse HEAD 2>/dev/null").c_str());
+    if (commit.empty()) commit = "unknown";
+    else if (!first_line_of((git + "status --porcelain --untracked-files=no 2>/dev/null").c_str()).empty())
+        commit += "-dirty";
+    return {
+        {"raybench_git_commit", commit},
+        {"raybench_build_type", RAYBENCH_BUILD_TYPE},
+        {"raybench_compiler", RAYBENCH_COMPILER},
+        {"raybench_cxx_flags", RAYBENCH_CXX_FLAGS},
+        {"cpu_model", cpu_model()},
+        {"machine_fingerprint", machine_fingerprint()},
+        {"memory_total", memory_total()},
+        {"os", os_release()},
+        {"embree_version", embree_version()},
+        {"cgal_version", RAYBENCH_CGAL_VERSION},  // header-only: the version compiled in
+        {"openmesh_version", std::to_string(OM_VERSION >> 16) + "." + std::to_string((OM_VERSION >> 8) & 0xff) + "." +
+                                 std::to_string(OM_VERSION & 0xff)},
+    };
+}
+
+}  // namespace raybench
