@@ -6,13 +6,13 @@ import pytest
 TRIANGLES_OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"
 RAYS_CSV = "ox,oy,oz,dx,dy,dz\n0.2,0.2,1,0,0,-1\n0.7,0.7,1,0,0,-1\n"
 
-# name -> (files to create, command after `raybench`, text stderr must name).
+# name -> (files to create, command after `raybench`, what stderr must name).
 # {dir} is the folder of the inputs; every command writes {out} (and trace
 # also {stats}), which must not appear.
 CASES = {
     "trace-bad-flag": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel brute --out {out} --bogus", "--bogus"),
-    "trace-bad-spec-value": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel brute:kernel=foo --out {out}", "foo"),
-    "trace-bad-spec-key": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel bvh:split=foo --out {out}", "bvh"),
+    "trace-bad-spec-value": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel brute:kernel=foo --out {out}", ("kernel", "foo")),
+    "trace-bad-spec-value-bvh": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel bvh:split=foo --out {out}", ("split", "foo")),
     "trace-unknown-accel": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel nosuch --out {out}", "nosuch"),
     "trace-bad-query": ({}, "trace --mesh {dir}/ok.obj --rays {dir}/ok.csv --accel brute --query sideways --out {out}", "sideways"),
     "trace-missing-mesh": ({}, "trace --mesh {dir}/absent.obj --rays {dir}/ok.csv --accel brute --out {out}", "absent.obj"),
@@ -67,11 +67,13 @@ def run_case(cli, case, inputs, outputs):
 
 def check_message(case, result):
     expected = CASES[case][2]
+    expected = (expected,) if isinstance(expected, str) else expected
     assert result.returncode == 1, f"exit {result.returncode}, stderr: {result.stderr}"
     lines = [line for line in result.stderr.splitlines() if line.strip()]
     # One message (CLI11 may add a "Run with --help" hint line).
     assert 1 <= len(lines) <= 2, result.stderr
-    assert expected in lines[0], f"stderr does not name {expected!r}: {result.stderr}"
+    for text in expected:
+        assert text in lines[0], f"stderr does not name {text!r}: {result.stderr}"
 
 
 @pytest.mark.parametrize("case", CASES)

@@ -37,6 +37,25 @@ def test_closed_form_hits_and_conventions(cli, tmp_path):
         assert (hits.prim[:4] == 0).all()
 
 
+def test_ties_go_to_the_lower_primitive_index(cli, tmp_path):
+    # Triangles 0 and 1 share the edge x + y = 1 of the unit square (z = 0);
+    # triangles 2 and 3 are one triangle at z = 0.5 listed twice. Every kernel
+    # computes exactly equal t for each pair, so only the tie rule decides.
+    mesh, rays, out = tmp_path / "ties.obj", tmp_path / "rays.csv", tmp_path / "hits.csv"
+    mesh.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 0.5\nv 4 0 0.5\nv 0 4 0.5\n"
+                    "f 2 4 3\nf 1 2 3\nf 5 6 7\nf 5 6 7\n")
+    write_rays(rays, [
+        (0.5, 0.5, -1, 0, 0, 1, 0, "inf"),  # from below: the shared edge, t = 1
+        (0.5, 0.5, -1, 0, 0, 1, 1.2, "inf"),  # past the edge: the duplicates, t = 1.5
+        (3, 0.5, 1, 0, 0, -1, 0, "inf"),  # from above, outside the square: duplicates, t = 0.5
+    ])
+    for kernel in ("mt", "wt", "mt64"):
+        cli("trace", "--mesh", mesh, "--rays", rays, "--accel", f"brute:kernel={kernel}", "--out", out)
+        hits = read_hits(out)
+        assert hits.prim.tolist() == [0, 2, 2], kernel
+        np.testing.assert_allclose(hits.t, [1, 1.5, 0.5], rtol=1e-6)
+
+
 def test_hits_file_layout(cli, tmp_path):
     mesh, rays, out = tmp_path / "sphere.obj", tmp_path / "rays.csv", tmp_path / "hits.csv"
     cli("gen", "sphere", "--tris", 2000, "--out", mesh)

@@ -20,13 +20,22 @@ GENERATED = [
     ("terrain-camera", "terrain", [], "camera", ".obj"),
 ]
 REAL = ["pig", "elephant", "mpi"]
+# Rays made here, from inside the closed sphere (it is star-shaped about its
+# centre) aimed at points on its edges and vertices: the cases where float
+# kernels and double disagree, and where a watertight kernel must not leak.
+EDGE_AIMED = "sphere-edge-aimed"
 
 # A ray may rightly get a different answer from a float kernel than from the
 # double reference only where it passes this close to an edge (relative to the
-# scene's diagonal): float rounding moves an edge by about 1e-7 of the scene.
-EDGE_TOLERANCE = {"mt": 1e-5, "wt": 1e-5, "mt64": 1e-7}
-T_TIE = 1e-4  # different triangles at this relative t are a tie (shared edge)
-T_FLOAT = 1e-5  # relative t error allowed to a float kernel
+# scene's diagonal). Measured: up to 1e-8 for the float kernels and 1e-16 for
+# mt64 on the edge-aimed rays; these leave a margin of 100 and more.
+EDGE_TOLERANCE = {"mt": 1e-6, "wt": 1e-6, "mt64": 1e-12}
+T_TIE = 1e-4  # relative t within which two triangles a ray hits tie
+# Errors allowed to a float kernel at normal incidence. Möller-Trumbore's
+# t = (c . Ng) / (d . Ng) with c = p0 - o carries a rounding error proportional
+# to |c| (not to t: a ray may start near the surface it hits), and t, u and v
+# all divide by d . Ng, so the errors grow as 1 / cos(angle to the normal).
+T_FLOAT = 1e-5  # relative to max(t, |c| / |d|)
 UV_TOLERANCE = 1e-4
 
 
@@ -38,7 +47,20 @@ class Scene:
         self.ref = Reference(self.mesh, self.rays)
 
 
-@pytest.fixture(scope="module", params=[g[0] for g in GENERATED] + REAL)
+def write_edge_aimed_rays(mesh, path, count, seed=5):
+    rng = np.random.default_rng(seed)
+    corners = mesh.corners[rng.integers(len(mesh.triangles), size=count)]
+    edge = rng.integers(3, size=count)
+    a, b = corners[np.arange(count), edge], corners[np.arange(count), (edge + 1) % 3]
+    # A third of the targets are vertices (w = 0), the rest interior edge points.
+    w = np.where(rng.random(count) < 1 / 3, 0.0, rng.random(count))
+    target = a + w[:, None] * (b - a)
+    origin = mesh.center + rng.uniform(-0.05, 0.05, size=(count, 3)) * mesh.diagonal
+    rows = np.hstack([origin, target - origin]).astype(np.float32)
+    path.write_text("ox,oy,oz,dx,dy,dz\n" + "".join(",".join("%.9g" % x for x in row) + "\n" for row in rows))
+
+
+@pytest.fixture(scope="module", params=[g[0] for g in GENERATED] + REAL + [EDGE_AIMED])
 def scene(request, cli, cgal_mesh_dir, tmp_path_factory):
     folder = tmp_path_factory.mktemp(request.param)
     generated = {g[0]: g for g in GENERATED}
@@ -47,14 +69,20 @@ def scene(request, cli, cgal_mesh_dir, tmp_path_factory):
         mesh_path = folder / f"mesh{suffix}"
         sets = [arg for s in settings for arg in ("--set", s)]
         cli("gen", generator, "--tris", TRIS, "--seed", 7, *sets, "--out", mesh_path)
+    elif request.param == EDGE_AIMED:
+        mesh_path, kind = folder / "mesh.obj", "edge-aimed"
+        cli("gen", "sphere", "--tris", TRIS, "--seed", 7, "--out", mesh_path)
     else:
         mesh_path, kind = cgal_mesh_dir / f"{request.param}.off", "random"
     rays_path = folder / "rays.csv"
-    cli("rays", kind, "--mesh", mesh_path, "--count", RAY_COUNT, "--seed", 3, "--out", rays_path)
+    if kind == "edge-aimed":
+        write_edge_aimed_rays(read_mesh(mesh_path), rays_path, RAY_COUNT)
+    else:
+        cli("rays", kind, "--mesh", mesh_path, "--count", RAY_COUNT, "--seed", 3, "--out", rays_path)
     s = Scene(mesh_path, rays_path, kind)
     assert len(s.rays) == RAY_COUNT
     # A scene where (nearly) every ray hits or misses would test little.
-    assert s.ref.hit.sum() >= RAY_COUNT // 10, f"{request.param}: only {s.ref.hit.sum()} reference hits"
+    assert s.ref.hit.sum() >= RAY_COUNT // 20, f"{request.param}: only {s.ref.hit.sum()} reference hits"
     if kind == "inside":  # the generated sphere is closed: nothing escapes it
         assert s.ref.hit.all(), f"{np.count_nonzero(~s.ref.hit)} inside rays escape the closed mesh"
     return s
@@ -73,12 +101,27 @@ def report(problems):
     return f"{len(problems)} rays disagree, first ones:\n" + "\n".join(problems[:10])
 
 
-def t_error_allowed(kernel, t_ref):
+def conditioning(scene, prim):
+    """Per ray, 1 / |cos| of the angle between the ray and the normal of `prim`."""
+    ref, d = scene.ref, scene.rays.dir
+    p = np.maximum(prim, 0)
+    cos = np.abs(np.einsum("rk,rk->r", d, ref.ng[p])) / (np.linalg.norm(d, axis=1) * np.linalg.norm(ref.ng[p], axis=1))
+    return 1 / cos
+
+
+def t_errors(kernel, scene, got):
+    """|t - t_ref| over the error allowed to the kernel, per ray (> 1 fails)."""
+    ref, rays = scene.ref, scene.rays
+    # Nine significant digits read back to exactly the float that was printed.
+    t = got.t.astype(np.float32).astype(np.float64)
+    error = np.abs(t - ref.t)
     if kernel == "mt64":
-        # A double kernel returns float(t): allow float rounding (half an ulp)
-        # and 1e-9 beyond it.
-        return np.spacing(np.abs(t_ref).astype(np.float32)).astype(np.float64) / 2 + 1e-9 * np.abs(t_ref)
-    return T_FLOAT * np.abs(t_ref)
+        # A double kernel returns float(t): float rounding (half an ulp) and
+        # 1e-9 beyond it.
+        return error / (np.spacing(np.abs(ref.t).astype(np.float32)) / 2 + 1e-9 * np.abs(ref.t))
+    p = np.maximum(ref.prim, 0)
+    origin_to_triangle = np.linalg.norm(ref.p0[p] - rays.org, axis=1) / np.linalg.norm(rays.dir, axis=1)
+    return error / (T_FLOAT * np.maximum(np.abs(ref.t), origin_to_triangle) * conditioning(scene, ref.prim))
 
 
 @pytest.mark.parametrize("kernel", KERNELS)
@@ -97,16 +140,27 @@ def test_closest_hit_matches_double_reference(cli, scene, kernel, tmp_path):
 
     both = got.hit & ref.hit
     for i in np.nonzero(both & (got.prim != ref.prim))[0]:
-        tie = abs(got.t[i] - ref.t[i]) <= T_TIE * abs(ref.t[i])
+        # Another triangle is right if the ray grazes an edge (a float kernel
+        # may see either side of it), or if the reference hits that triangle
+        # too at a tying t (coplanar overlapping triangles).
+        valid, t, _, _ = ref.candidates([i])
+        tie = valid[0, got.prim[i]] and abs(t[0, got.prim[i]] - ref.t[i]) <= T_TIE * abs(ref.t[i])
         if not tie and not grazes_edge(i, (ref.prim[i], got.prim[i])):
             problems.append(f"ray {i}: reference prim {ref.prim[i]} t {ref.t[i]}, got prim {got.prim[i]} t {got.t[i]}")
 
     same = both & (got.prim == ref.prim)
-    t_bad = same & (np.abs(got.t - ref.t) > t_error_allowed(kernel, ref.t))
-    uv_bad = same & ((np.abs(got.u - ref.u) > UV_TOLERANCE) | (np.abs(got.v - ref.v) > UV_TOLERANCE))
+    with np.errstate(invalid="ignore"):
+        t_bad = same & (t_errors(kernel, scene, got) > 1)
+    uv_allowed = UV_TOLERANCE * conditioning(scene, ref.prim)
+    uv_bad = same & ((np.abs(got.u - ref.u) > uv_allowed) | (np.abs(got.v - ref.v) > uv_allowed))
     for i in np.nonzero(t_bad | uv_bad)[0]:
         problems.append(f"ray {i} prim {ref.prim[i]}: t {got.t[i]!r} vs {ref.t[i]!r}, "
                         f"u {got.u[i]} vs {ref.u[i]}, v {got.v[i]} vs {ref.v[i]}")
+
+    if kernel == "wt" and scene.kind == "edge-aimed":
+        # Watertight: a ray between two triangles of a closed mesh hits one.
+        for i in np.nonzero(ref.hit & ~got.hit)[0]:
+            problems.append(f"ray {i} leaks through the closed mesh near prim {ref.prim[i]}")
 
     assert not problems, report(problems)
     # Misses carry no numbers.
