@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -62,6 +63,18 @@ std::optional<std::string> coordinate_problem(double x) {
         s << "coordinate " << x << " exceeds " << max_coordinate << " in magnitude";
         return s.str();
     }
+    return std::nullopt;
+}
+
+/// Why face `f` is unusable (too few corners, a corner naming no vertex), or
+/// nothing when it is fine.
+std::optional<std::string> face_problem(const Polygon& face, std::size_t f, std::size_t vertex_count) {
+    if (face.size() < 3)
+        return "face " + std::to_string(f) + " has " + std::to_string(face.size()) + " corners (3 or more needed)";
+    for (std::int64_t i : face)
+        if (i < 0 || std::uint64_t(i) >= vertex_count)
+            return "face " + std::to_string(f) + " refers to vertex " + std::to_string(i) + " of " +
+                   std::to_string(vertex_count) + " (counting from 0)";
     return std::nullopt;
 }
 
@@ -211,7 +224,7 @@ private:
 
 class LineScanner {
 public:
-    LineScanner(std::string_view text, std::size_t first_line = 1) : rest_(text), line_(first_line - 1) {}
+    explicit LineScanner(std::string_view text) : rest_(text) {}
 
     /// The next line with its comment ('#' onwards, where the format has them)
     /// and surrounding blanks removed, skipping empty ones; false at the end.
@@ -244,7 +257,7 @@ public:
 
 private:
     std::string_view rest_;
-    std::size_t line_;
+    std::size_t line_ = 0;
 };
 
 /// Errors about one file, each naming the file and where in it.
@@ -255,7 +268,6 @@ public:
     [[noreturn]] void fail_at(std::size_t line, const std::string& what) const {
         fail("line " + std::to_string(line) + ": " + what);
     }
-    const std::string& path() const { return path_; }
 
     template <class T>
     T number(std::string_view token, std::size_t line) const {
@@ -276,12 +288,7 @@ public:
     }
     /// Checks a face's size and that each corner names one of `vertex_count` vertices.
     void check_face(const Polygon& face, std::size_t f, std::size_t vertex_count, std::size_t line) const {
-        if (face.size() < 3)
-            fail_at(line, "face " + std::to_string(f) + " has " + std::to_string(face.size()) + " corners (3 or more needed)");
-        for (std::int64_t i : face)
-            if (i < 0 || std::uint64_t(i) >= vertex_count)
-                fail_at(line, "face " + std::to_string(f) + " refers to vertex " + std::to_string(i) + " of " +
-                                  std::to_string(vertex_count));
+        if (auto problem = face_problem(face, f, vertex_count)) fail_at(line, *problem);
     }
 
 private:
@@ -605,12 +612,7 @@ Mesh build_mesh(const FileContext& file, const std::vector<om::Vec3d>& points, c
     triangles.reserve(faces.size());
     for (std::size_t f = 0; f < faces.size(); ++f) {
         const Polygon& face = faces[f];
-        if (face.size() < 3)
-            file.fail("face " + std::to_string(f) + " has " + std::to_string(face.size()) + " corners (3 or more needed)");
-        for (std::int64_t i : face)
-            if (i < 0 || std::uint64_t(i) >= vertices.size())
-                file.fail("face " + std::to_string(f) + " refers to vertex " + std::to_string(i) + " of " +
-                          std::to_string(vertices.size()));
+        if (auto problem = face_problem(face, f, vertices.size())) file.fail(*problem);
         for (std::size_t c = 2; c < face.size(); ++c)
             triangles.push_back({std::uint32_t(face[0]), std::uint32_t(face[c - 1]), std::uint32_t(face[c])});
     }
