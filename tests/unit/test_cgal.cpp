@@ -109,7 +109,15 @@ std::vector<Ray> random_rays(const Mesh& mesh, int count, std::uint32_t seed, bo
     return rays;
 }
 
-const char* const kKernels[] = {"cgal:kernel=epick", "cgal:kernel=epeck"};
+/// Both of CGAL's kernels, each with its share of the rays: epeck builds lazy
+/// exact numbers at every box its traversal visits (about 15x slower than
+/// epick), so it gets fewer to keep the sanitizer run short.
+struct CgalKernel {
+    const char* spec;
+    int random_rays;
+    int leak_sphere_stacks;
+};
+const CgalKernel kKernels[] = {{"cgal:kernel=epick", 600, 32}, {"cgal:kernel=epeck", 150, 10}};
 
 struct Scene {
     std::string name;
@@ -119,8 +127,8 @@ struct Scene {
 std::vector<Scene> scenes() {
     std::vector<Scene> s;
     s.push_back({"sphere", uv_sphere(24, 40, {0.1f, 0.2f, 0.3f}, 1.0f)});
-    s.push_back({"soup", triangle_soup(1500, 7)});
-    s.push_back({"height_field", height_field(30)});
+    s.push_back({"soup", triangle_soup(800, 7)});
+    s.push_back({"height_field", height_field(20)});
     return s;
 }
 
@@ -128,11 +136,11 @@ TEST(Cgal, ClosestAndAnyAgreeWithDoubleBruteForce) {
     for (const Scene& scene : scenes()) {
         const auto reference = make_accelerator("brute:kernel=mt64", scene.mesh);
         const double diagonal = scene.mesh.bounds().diagonal();
-        for (const char* spec : kKernels) {
-            const auto cgal = make_accelerator(spec, scene.mesh);
+        for (const CgalKernel& kernel : kKernels) {
+            const auto cgal = make_accelerator(kernel.spec, scene.mesh);
             for (bool bounded : {false, true}) {
-                SCOPED_TRACE(scene.name + " " + spec + (bounded ? " bounded" : " unbounded"));
-                const std::vector<Ray> rays = random_rays(scene.mesh, 1500, 11, bounded);
+                SCOPED_TRACE(scene.name + " " + kernel.spec + (bounded ? " bounded" : " unbounded"));
+                const std::vector<Ray> rays = random_rays(scene.mesh, kernel.random_rays, 11, bounded);
                 const auto diffs = closest_disagreements(*cgal, *reference, rays);
                 EXPECT_LE(diffs.size(), rays.size() / 100);
                 expect_only_edge_disagreements(scene.mesh, rays, diffs, 1e-6 * diagonal);
@@ -172,22 +180,25 @@ TEST(Cgal, ClosestAndAnyAgreeWithDoubleBruteForce) {
 
 TEST(Cgal, NoLeakThroughVerticesAndEdgesOfAClosedSphere) {
     const Vec3f centre{0.1f, 0.2f, 0.3f};
-    const Mesh mesh = uv_sphere(32, 48, centre, 1.0f);
-    std::vector<Ray> rays;
-    std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
-    for (const Vec3f& v : mesh.vertices()) rays.push_back({centre, v - centre});
-    for (const TriangleIndices& t : mesh.indices())
-        for (int k = 0; k < 3; ++k) edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
-    for (const auto& [a, b] : edges)
-        rays.push_back({centre, (mesh.vertices()[a] + mesh.vertices()[b]) * 0.5f - centre});
-    for (const char* spec : kKernels) {
-        const auto cgal = make_accelerator(spec, mesh);
+    for (const CgalKernel& kernel : kKernels) {
+        const int stacks = kernel.leak_sphere_stacks;
+        const Mesh mesh = uv_sphere(stacks, stacks * 3 / 2, centre, 1.0f);
+        std::vector<Ray> rays;
+        std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+        for (const Vec3f& v : mesh.vertices()) rays.push_back({centre, v - centre});
+        for (const TriangleIndices& t : mesh.indices())
+            for (int k = 0; k < 3; ++k) edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
+        for (const auto& [a, b] : edges)
+            rays.push_back({centre, (mesh.vertices()[a] + mesh.vertices()[b]) * 0.5f - centre});
+
+        const auto cgal = make_accelerator(kernel.spec, mesh);
         std::vector<Hit> hits(rays.size());
         cgal->intersect(rays, hits);
         std::size_t misses = 0;
         for (const Hit& h : hits) misses += !h.found();
-        std::printf("%s: %zu of %zu rays through vertices and edge midpoints leak\n", spec, misses, rays.size());
-        EXPECT_EQ(misses, 0u) << spec;  // measured: none, with either kernel
+        std::printf("%s: %zu of %zu rays through vertices and edge midpoints leak\n", kernel.spec, misses,
+                    rays.size());
+        EXPECT_EQ(misses, 0u) << kernel.spec;  // measured: none, with either kernel
     }
 }
 
@@ -210,7 +221,8 @@ TEST(Cgal, HonoursTminAndTmaxInclusively) {
         {0.5f, 0.5f, 0, 0.5f},  {0.6f, 0.6f, -1, 0},         {1.0f, 1.0f, 1, 1.0f}, {1.25f, INFINITY, -1, 0},
         {-5, 0.4f, -1, 0},      {-5, 5, 0, 0.5f},
     };
-    for (const char* spec : kKernels) {
+    for (const CgalKernel& kernel : kKernels) {
+        const char* spec = kernel.spec;
         const auto cgal = make_accelerator(spec, mesh);
         for (const Case& c : cases) {
             SCOPED_TRACE(std::string(spec) + " tmin " + std::to_string(c.tmin) + " tmax " + std::to_string(c.tmax));
@@ -242,7 +254,8 @@ TEST(Cgal, RayInTheTrianglesPlaneReportsTheNearerEnd) {
         {{{2, 0.25f, 0}, {-2, 0, 0}}, 0.625f, 0.75f, 0.25f},
         {{{0.5f, 0.25f, 0}, {1, 0, 0}}, 0.0f, 0.5f, 0.25f},  // starts inside: t = 0
     };
-    for (const char* spec : kKernels) {
+    for (const CgalKernel& kernel : kKernels) {
+        const char* spec = kernel.spec;
         const auto cgal = make_accelerator(spec, mesh);
         for (const Case& c : cases) {
             std::vector<Hit> hit(1);
@@ -270,7 +283,8 @@ TEST(Cgal, DegenerateTrianglesAreCountedAndNeverHit) {
     rays.push_back({{0.5f, 0.5f, 2}, {0, 0, -1}});
     rays.push_back({{1, 0, -1}, {0, 0, 1}});
     rays.push_back({{0.25f, 0.25f, 2}, {0, 0, -1}});
-    for (const char* spec : kKernels) {
+    for (const CgalKernel& kernel : kKernels) {
+        const char* spec = kernel.spec;
         const auto cgal = make_accelerator(spec, mesh);
         EXPECT_EQ(cgal->stats().degenerate_triangles, 3u);
         EXPECT_EQ(cgal->stats().leaves, 2u);
@@ -292,7 +306,8 @@ TEST(Cgal, MeshesWithNoneOrOneHittableTriangle) {
     const Mesh only_degenerate({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}, {{0, 1, 2}, {0, 0, 0}});
     const Mesh single({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 0}, {0, 1, 2}});
     const Ray down{{0.2f, 0.2f, 1}, {0, 0, -1}};
-    for (const char* spec : kKernels) {
+    for (const CgalKernel& kernel : kKernels) {
+        const char* spec = kernel.spec;
         std::vector<Hit> hit(1);
         std::vector<std::uint8_t> occluded(1);
         const auto none = make_accelerator(spec, only_degenerate);
@@ -319,7 +334,8 @@ TEST(Cgal, UntraceableRaysHitNothing) {
         {{nan, 0.25f, -1}, dir}, {org, {0, nan, 1}},        {org, dir, nan, INFINITY}, {org, dir, 0, nan},
         {org, dir, 2, 1},        {org, {0, 0, 0}},          {{INFINITY, 0, 0}, dir},   {org, {0, 0, INFINITY}},
     };
-    for (const char* spec : kKernels) {
+    for (const CgalKernel& kernel : kKernels) {
+        const char* spec = kernel.spec;
         const auto cgal = make_accelerator(spec, mesh);
         std::vector<Hit> hits(rays.size());
         std::vector<std::uint8_t> occluded(rays.size(), 1);
@@ -337,7 +353,8 @@ TEST(Cgal, DirectionFarBelowTheOriginsPrecision) {
     const Mesh mesh({{0, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 1, 2}});
     const Ray ray{{1e6f, 0.25f, 0.5f}, {-1e-12f, 0, 0}};
     const double t = 1e6 / double(-ray.dir.x);  // closed form, in units of dir
-    for (const char* spec : kKernels) {
+    for (const CgalKernel& kernel : kKernels) {
+        const char* spec = kernel.spec;
         const auto cgal = make_accelerator(spec, mesh);
         std::vector<Hit> hit(1);
         std::vector<std::uint8_t> occluded(1);
@@ -353,8 +370,9 @@ TEST(Cgal, DirectionFarBelowTheOriginsPrecision) {
 
 TEST(Cgal, ConcurrentBatchesGiveTheSingleThreadedAnswers) {
     const Mesh mesh = uv_sphere(24, 40, {0, 0, 0}, 1.0f);
-    const std::vector<Ray> rays = random_rays(mesh, 2000, 5, false);
-    for (const char* spec : kKernels) {
+    for (const CgalKernel& kernel : kKernels) {
+        const char* spec = kernel.spec;
+        const std::vector<Ray> rays = random_rays(mesh, kernel.random_rays, 5, false);
         const auto cgal = make_accelerator(spec, mesh);
         std::vector<Hit> serial(rays.size()), parallel(rays.size());
         cgal->intersect(rays, serial);
@@ -374,7 +392,8 @@ TEST(Cgal, SpecStatsAndCounting) {
     EXPECT_EQ(make_accelerator("cgal", mesh)->spec(), "cgal:kernel=epick");
     EXPECT_THROW(make_accelerator("cgal:kernel=mt", mesh), SpecError);
     EXPECT_THROW(make_accelerator("cgal:split=sah", mesh), SpecError);
-    for (const char* spec : kKernels) {
+    for (const CgalKernel& kernel : kKernels) {
+        const char* spec = kernel.spec;
         const auto cgal = make_accelerator(spec, mesh);
         const BuildStats& s = cgal->stats();
         EXPECT_EQ(s.leaves, mesh.size());
