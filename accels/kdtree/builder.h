@@ -1,6 +1,7 @@
 #pragma once
 // What the kd-tree builders share: writing nodes in depth-first order, and
 // the builders' entry points (one .cpp each).
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <stdexcept>

@@ -1,7 +1,7 @@
 #pragma once
 // kd-trees over triangles: the 8-byte node, the flattened tree every builder
-// produces, and the front-to-back traversal (pbrt-v3's KdTreeAccel::Intersect,
-// Havran's TA_rec_B without the entry/exit points).
+// produces, and the classic front-to-back traversal with a fixed stack of
+// (node, t_min, t_max) (as pbrt-v3's KdTreeAccel::Intersect).
 #include <bit>
 #include <cstdint>
 #include <vector>

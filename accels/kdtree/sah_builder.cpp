@@ -174,18 +174,14 @@ private:
     }
 
     /// Their Algorithm 5: a triangle is on one side only when its part in
-    /// the cell ends before the plane or starts after it. Unlike the paper, a
-    /// part that only touches the plane goes to both sides (as a flat part on
-    /// the other): a ray through a shared edge in the plane then meets both
-    /// triangles in the first cell, and the lower-index tie rule holds even
-    /// when rounding puts the hit a hair before the far cell's entry.
+    /// the cell ends at or before the plane, or starts at or after it.
     void classify(const std::vector<Event>& events, const Plane& plane) {
         for (const Event& e : events) side_[e.prim] = Side::both;
         for (const Event& e : events) {
             if (e.axis != plane.axis) continue;
-            if (e.type == EventType::end && e.pos < plane.pos)
+            if (e.type == EventType::end && e.pos <= plane.pos)
                 side_[e.prim] = Side::left;
-            else if (e.type == EventType::start && e.pos > plane.pos)
+            else if (e.type == EventType::start && e.pos >= plane.pos)
                 side_[e.prim] = Side::right;
             else if (e.type == EventType::planar)
                 side_[e.prim] = e.pos < plane.pos || (e.pos == plane.pos && plane.planar_side == Side::left)

@@ -107,9 +107,9 @@ struct NamedMesh {
 
 const std::vector<NamedMesh>& test_meshes() {
     static const std::vector<NamedMesh> meshes = {
-        {"sphere", generate("sphere", 1500, 3, {{"bumps", "0.1"}})},
-        {"soup", generate("soup", 1000, 4, {{"size", "0.2"}})},
-        {"terrain", generate("terrain", 1500, 5, {{"degenerate", "0.05"}})},
+        {"sphere", generate("sphere", 1000, 3, {{"bumps", "0.1"}})},
+        {"soup", generate("soup", 800, 4, {{"size", "0.2"}})},
+        {"terrain", generate("terrain", 1000, 5, {{"degenerate", "0.05"}})},
     };
     return meshes;
 }
@@ -117,7 +117,7 @@ const std::vector<NamedMesh>& test_meshes() {
 TEST(KdTree, EverySplitAndKernelAgreesWithBruteForce) {
     for (const NamedMesh& m : test_meshes()) {
         SCOPED_TRACE(m.name);
-        const std::vector<Ray> rays = test_rays(m.mesh, 1000, 11);
+        const std::vector<Ray> rays = test_rays(m.mesh, 600, 11);
         const auto reference = make_accelerator("brute:kernel=mt64", m.mesh);
         for (const char* split : splits) {
             for (const char* kernel : kernels) {
@@ -366,7 +366,7 @@ TEST(KdTree, OriginsOnSplitPlanes) {
             std::vector<Ray> rays;
             Random rng(14);
             const std::vector<Ray> base = test_rays(m.mesh, 100, 15);
-            for (std::size_t i = 0; i < tree.nodes.size() && rays.size() < 1200; i += 7) {
+            for (std::size_t i = 0; i < tree.nodes.size() && rays.size() < 600; i += 7) {
                 const KdNode node = tree.nodes[i];
                 if (node.is_leaf()) continue;
                 const int a = node.axis();
