@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "bvh/builder.h"
+#include "bvh/huge_page_allocator.h"
 #include "bvh/bvh_spec.h"
 #include "bvh/leaf_triangles.h"
 #include "bvh/slab_test.h"
@@ -19,7 +20,7 @@ class Bvh {
 public:
     Bvh(const Mesh& mesh, const Spec& spec) : robust_(bvh_robust(spec)), degenerate_(mesh.degenerate_count()) {
         BuiltTree tree = build_bvh(bvh_split(spec), prim_refs(mesh), bvh_build_params(spec));
-        nodes_ = std::move(tree.nodes);
+        nodes_.assign(tree.nodes.begin(), tree.nodes.end());
         triangles_ = LeafTriangles(mesh, tree.order);
     }
 
@@ -82,9 +83,12 @@ private:
                 // Both children's slabs first, then the order.
                 std::uint32_t near = current + 1, far = node.index;
                 // The tree is latency bound: start fetching the children's
-                // right children (the left ones are adjacent) while testing.
-                for (const std::uint32_t child : {near, far})
-                    if (!nodes_[child].is_leaf()) __builtin_prefetch(&nodes_[nodes_[child].index]);
+                // right children (the left ones are adjacent) or their
+                // triangles while the boxes are tested.
+                for (const std::uint32_t child : {near, far}) {
+                    const BvhNode& c = nodes_[child];
+                    c.is_leaf() ? triangles_.prefetch(c.index, c.count) : __builtin_prefetch(&nodes_[c.index]);
+                }
                 float t_near, t_far;
                 const bool hit_near = slab_test<Robust>(slab_ray, box_lanes(nodes_[near].bounds), ray.tmin, best.t, t_near);
                 const bool hit_far = slab_test<Robust>(slab_ray, box_lanes(nodes_[far].bounds), ray.tmin, best.t, t_far);
@@ -114,7 +118,7 @@ private:
         }
     }
 
-    std::vector<BvhNode> nodes_;
+    HugeVector<BvhNode> nodes_;
     LeafTriangles triangles_;
     bool robust_;
     std::size_t degenerate_;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "bvh/builder.h"
+#include "bvh/huge_page_allocator.h"
 #include "core/mesh.h"
 #include "kernels/triangle_range.h"
 
@@ -28,13 +29,20 @@ public:
     TriangleRange range(std::uint32_t first, std::uint32_t count) const {
         return {tris_.data() + first, prims_.data() + first, count};
     }
+    /// Starts fetching the cache lines of a run of triangles.
+    void prefetch(std::uint32_t first, std::uint32_t count) const {
+        const char* begin = reinterpret_cast<const char*>(tris_.data() + first);
+        const char* end = reinterpret_cast<const char*>(tris_.data() + first + count);
+        for (const char* p = begin; p < end; p += 64) __builtin_prefetch(p);
+        __builtin_prefetch(prims_.data() + first);
+    }
     std::size_t size() const { return tris_.size(); }
     std::span<const std::uint32_t> prims() const { return prims_; }
     std::size_t bytes() const { return tris_.size() * sizeof(Triangle) + prims_.size() * sizeof(std::uint32_t); }
 
 private:
-    std::vector<Triangle> tris_;
-    std::vector<std::uint32_t> prims_;
+    HugeVector<Triangle> tris_;
+    HugeVector<std::uint32_t> prims_;
 };
 
 }  // namespace raybench

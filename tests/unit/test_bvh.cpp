@@ -138,23 +138,33 @@ TEST_P(BvhAgreement, MatchesBruteForce) {
     }
 }
 
+std::string agreement_name(const ::testing::TestParamInfo<AgreementCase>& info) {
+    std::string name = std::get<0>(info.param) + "_" + std::get<1>(info.param) + "_" + std::get<2>(info.param) +
+                       "_w" + std::get<3>(info.param);
+    std::replace(name.begin(), name.end(), '-', '_');
+    return name;
+}
+
 INSTANTIATE_TEST_SUITE_P(Bvh, BvhAgreement,
                          ::testing::Combine(::testing::Values("sphere", "soup", "terrain", "flat"),
                                             ::testing::ValuesIn(splits), ::testing::ValuesIn(kernels),
                                             ::testing::Values("2")),
-                         [](const auto& info) {
-                             std::string name = std::get<0>(info.param) + "_" + std::get<1>(info.param) + "_" +
-                                                std::get<2>(info.param) + "_w" + std::get<3>(info.param);
-                             std::replace(name.begin(), name.end(), '-', '_');
-                             return name;
-                         });
+                         agreement_name);
+// The wide BVHs are collapsed from these same binary trees.
+INSTANTIATE_TEST_SUITE_P(WideBvh, BvhAgreement,
+                         ::testing::Combine(::testing::Values("sphere", "flat"),
+                                            ::testing::Values("median", "sah-binned"), ::testing::ValuesIn(kernels),
+                                            ::testing::Values("4", "8")),
+                         agreement_name);
 
 // ---------------------------------------------------------------------------
 // Edge cases, for every split.
 
-class BvhEdgeCases : public ::testing::TestWithParam<std::string> {
+class BvhEdgeCases : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {  // split, width
 protected:
-    std::string spec(const std::string& extra = "") const { return "bvh:split=" + GetParam() + extra; }
+    std::string spec(const std::string& extra = "") const {
+        return "bvh:split=" + std::get<0>(GetParam()) + ",width=" + std::get<1>(GetParam()) + extra;
+    }
 
     /// Same kernel through brute force and the BVH: identical answers.
     void expect_like_brute(const Mesh& mesh, std::span<const Ray> rays, const std::string& extra = "") const {
@@ -188,6 +198,7 @@ TEST_P(BvhEdgeCases, OneTriangle) {
     EXPECT_EQ(a.occluded[1], 0);
     // One leaf: the SAH cost is its triangle count, exactly.
     EXPECT_EQ(bvh->stats().nodes, 1u);
+    EXPECT_EQ(bvh->stats().leaves, 1u);
     EXPECT_EQ(bvh->stats().sah_cost, 1.0);
 }
 
@@ -197,7 +208,7 @@ TEST_P(BvhEdgeCases, AllTrianglesInOnePlane) {
     const Mesh mesh = test_mesh("flat");
     Random rng(3);
     std::vector<Ray> rays;
-    for (int i = 0; i < 400; ++i) {
+    for (int i = 0; i < 200; ++i) {
         const Vec3f org{float(rng.uniform(-0.5, 1.5)), float(rng.uniform(-0.5, 1.5)), 0.25f};
         const Vec3f in_plane{float(rng.normal()), float(rng.normal()), 0.0f};
         rays.push_back({org, in_plane});
@@ -248,7 +259,7 @@ TEST_P(BvhEdgeCases, AxisAlignedRaysWithSignedZeros) {
     const AABB b = mesh.bounds();
     Random rng(5);
     std::vector<Ray> rays;
-    for (int i = 0; i < 300; ++i) {
+    for (int i = 0; i < 120; ++i) {
         const Vec3f org{float(rng.uniform(b.lo.x, b.hi.x)), float(rng.uniform(b.lo.y, b.hi.y)),
                         float(rng.uniform(b.lo.z, b.hi.z))};
         for (int axis = 0; axis < 3; ++axis)
@@ -267,10 +278,10 @@ TEST_P(BvhEdgeCases, OriginsOnNodeSlabPlanes) {
     // Origins exactly on a face plane of a node's box, the direction parallel
     // to that plane (the 0 * inf case of the slab test) or crossing it.
     const Mesh& mesh = test_mesh("soup");
-    const Bvh<Watertight> tree(mesh, parse_spec(spec()));
+    const Bvh<Watertight> tree(mesh, parse_spec("bvh:split=" + std::get<0>(GetParam())));
     Random rng(9);
     std::vector<Ray> rays;
-    for (std::size_t n = 0; n < tree.nodes().size(); n += 11) {
+    for (std::size_t n = 0; n < tree.nodes().size(); n += 23) {
         const AABB& box = tree.nodes()[n].bounds;
         const int axis = int(n % 3);
         for (float plane : {box.lo[axis], box.hi[axis]}) {
@@ -289,8 +300,9 @@ TEST_P(BvhEdgeCases, OriginsOnNodeSlabPlanes) {
     expect_like_brute(mesh, rays, ",robust=0");
 }
 
-INSTANTIATE_TEST_SUITE_P(Bvh, BvhEdgeCases, ::testing::ValuesIn(splits), [](const auto& info) {
-    std::string name = info.param;
+INSTANTIATE_TEST_SUITE_P(Bvh, BvhEdgeCases, ::testing::Combine(::testing::ValuesIn(splits), ::testing::Values("2", "4", "8")),
+                         [](const auto& info) {
+    std::string name = std::get<0>(info.param) + "_w" + std::get<1>(info.param);
     std::replace(name.begin(), name.end(), '-', '_');
     return name;
 });

@@ -1,0 +1,206 @@
+#pragma once
+// A W-wide BVH (W = 4 or 8) collapsed from the binary tree, its W child boxes
+// stored lane by lane so one SIMD slab test covers them all (the layout of
+// Embree's BVH4/BVH8 and of Wald et al. 2008, "Getting Rid of Packets").
+// Fewer, larger nodes mean fewer dependent cache misses per ray, which is
+// what bounds a large scene.
+#include <algorithm>
+#include <span>
+
+#include "bvh/builder.h"
+#include "bvh/huge_page_allocator.h"
+#include "bvh/bvh_spec.h"
+#include "bvh/leaf_triangles.h"
+#include "bvh/slab_test.h"
+#include "bvh/top_down.h"
+#include "core/stats.h"
+
+namespace raybench {
+
+template <int W>
+struct alignas(64) WideNode {
+    BoxLanes<W> boxes;  ///< an unused slot has an empty box (lo = +inf, hi = -inf): never entered
+    std::uint32_t child[W];  ///< inner child: its node index; leaf: its first triangle
+    std::uint32_t count[W];  ///< triangles of a leaf child; 0 for an inner child or an unused slot
+};
+
+/// The up to W binary descendants that replace inner node `n` in a wide node.
+template <int W>
+std::size_t open_children(std::span<const BvhNode> binary, std::uint32_t n, std::uint32_t (&out)[W]) {
+    std::size_t size = 2;
+    out[0] = n + 1, out[1] = binary[n].index;
+    while (size < W) {
+        std::size_t widest = W;
+        float widest_area = -1;
+        for (std::size_t i = 0; i < size; ++i)
+            if (!binary[out[i]].is_leaf() && binary[out[i]].bounds.half_area() > widest_area)
+                widest = i, widest_area = binary[out[i]].bounds.half_area();
+        if (widest == W) break;
+        const std::uint32_t opened = out[widest];
+        out[widest] = opened + 1;
+        out[size++] = binary[opened].index;
+    }
+    return size;
+}
+
+/// Collapses a binary tree: each wide node takes its binary node's children
+/// and keeps opening the inner child of largest area until it has W.
+template <int W>
+std::vector<WideNode<W>> collapse(std::span<const BvhNode> binary) {
+    std::vector<WideNode<W>> wide;
+    if (binary.empty()) return wide;
+    // Emits the wide node for `children` (binary node indices), depth first.
+    auto emit = [&](auto& self, std::span<const std::uint32_t> children) -> std::uint32_t {
+        const std::uint32_t index = std::uint32_t(wide.size());
+        wide.emplace_back();
+        for (int lane = 0; lane < W; ++lane) {
+            for (int a = 0; a < 3; ++a) wide[index].boxes.lo[a][lane] = INFINITY, wide[index].boxes.hi[a][lane] = -INFINITY;
+            wide[index].child[lane] = wide[index].count[lane] = 0;
+        }
+        for (std::size_t lane = 0; lane < children.size(); ++lane) {
+            const BvhNode& c = binary[children[lane]];
+            for (int a = 0; a < 3; ++a) wide[index].boxes.lo[a][lane] = c.bounds.lo[a], wide[index].boxes.hi[a][lane] = c.bounds.hi[a];
+            std::uint32_t child = c.index, count = c.count;
+            if (!c.is_leaf()) {
+                std::uint32_t grand[W];
+                const std::size_t n = open_children<W>(binary, children[lane], grand);
+                child = self(self, std::span<const std::uint32_t>(grand, n));
+            }
+            wide[index].child[lane] = child;  // the vector may have grown: index, not a reference
+            wide[index].count[lane] = count;
+        }
+        return index;
+    };
+    // A binary root that is a leaf becomes the one child of the wide root.
+    const std::uint32_t root = 0;
+    if (binary[0].is_leaf()) {
+        emit(emit, std::span<const std::uint32_t>(&root, 1));
+    } else {
+        std::uint32_t children[W];
+        const std::size_t n = open_children<W>(binary, root, children);
+        emit(emit, std::span<const std::uint32_t>(children, n));
+    }
+    return wide;
+}
+
+template <class Kernel, int W>
+class WideBvh {
+public:
+    WideBvh(const Mesh& mesh, const Spec& spec) : robust_(bvh_robust(spec)), degenerate_(mesh.degenerate_count()) {
+        BuiltTree tree = build_bvh(bvh_split(spec), prim_refs(mesh), bvh_build_params(spec));
+        const std::vector<WideNode<W>> wide = collapse<W>(tree.nodes);
+        nodes_.assign(wide.begin(), wide.end());
+        binary_sah_cost_ = sah_cost(tree.nodes);
+        triangles_ = LeafTriangles(mesh, tree.order);
+    }
+
+    template <class Count>
+    Hit closest(const Ray& ray, Count& count) const {
+        Hit best;
+        best.t = ray.tmax;
+        robust_ ? traverse<true, false>(ray, best, count) : traverse<false, false>(ray, best, count);
+        if (!best.found()) best.t = INFINITY;
+        return best;
+    }
+
+    template <class Count>
+    bool any(const Ray& ray, Count& count) const {
+        Hit best;
+        best.t = ray.tmax;
+        return robust_ ? traverse<true, true>(ray, best, count) : traverse<false, true>(ray, best, count);
+    }
+
+    BuildStats stats() const {
+        BuildStats s;
+        s.memory_bytes = nodes_.size() * sizeof(WideNode<W>);
+        s.geometry_bytes = triangles_.bytes();
+        s.nodes = nodes_.size();
+        for (const WideNode<W>& n : nodes_)
+            for (int lane = 0; lane < W; ++lane) s.leaves += n.count[lane] != 0;
+        s.max_depth = depth_of(0);
+        s.triangle_references = triangles_.size();
+        s.degenerate_triangles = degenerate_;
+        s.sah_cost = binary_sah_cost_;  // of the binary tree it was collapsed from
+        return s;
+    }
+
+    std::span<const WideNode<W>> nodes() const { return nodes_; }
+    const LeafTriangles& triangles() const { return triangles_; }
+
+private:
+    struct Pending {
+        std::uint32_t child, count;  ///< as in WideNode: count > 0 is a leaf
+        float tnear;
+    };
+
+    template <bool Robust, bool AnyHit, class Count>
+    bool traverse(const Ray& ray, Hit& best, Count& count) const {
+        if (nodes_.empty()) return false;
+        const SlabRay slab_ray(ray);
+        const typename Kernel::RayData kernel_ray = Kernel::prepare(ray);
+        // Each wide node pushes at most W - 1 entries above the one it replaces.
+        Pending stack[bvh_build::max_tree_depth * (W - 1) + 1];
+        int size = 0;
+        stack[size++] = {0, 0, ray.tmin};
+        bool found = false;
+        while (size > 0) {
+            const Pending item = stack[--size];
+            if (item.tnear > best.t) continue;
+            if (item.count != 0) {
+                const TriangleRange leaf = triangles_.range(item.child, item.count);
+                if constexpr (AnyHit) {
+                    if (any_in<Kernel>(kernel_ray, leaf, ray.tmin, ray.tmax, count)) return true;
+                } else {
+                    found |= closest_in<Kernel>(kernel_ray, leaf, ray.tmin, best, count);
+                }
+                continue;
+            }
+            const WideNode<W>& node = nodes_[item.child];
+            count.node();
+            Lanes<W> tnear;
+            const auto hit = slab_test<Robust, W>(slab_ray, node.boxes, Lanes<W>{} + ray.tmin, Lanes<W>{} + best.t, tnear);
+            // Push the children entered, farthest first, so the nearest is on top.
+            const int first = size;
+            for (int lane = 0; lane < W; ++lane) {
+                if (!hit[lane]) continue;
+                prefetch(node.child[lane], node.count[lane]);
+                Pending p{node.child[lane], node.count[lane], tnear[lane]};
+                int i = size++;
+                for (; i > first && stack[i - 1].tnear < p.tnear; --i) stack[i] = stack[i - 1];
+                stack[i] = p;
+            }
+        }
+        return found;
+    }
+
+    /// The traversal is bound by memory latency: a child entered is fetched
+    /// whole (all cache lines of a node, or the start of a leaf's triangles)
+    /// while its siblings are still being sorted.
+    void prefetch(std::uint32_t child, std::uint32_t count) const {
+        if (count != 0) {
+            triangles_.prefetch(child, count);
+            return;
+        }
+        const char* p = reinterpret_cast<const char*>(&nodes_[child]);
+        for (std::size_t line = 0; line < sizeof(WideNode<W>); line += 64) __builtin_prefetch(p + line);
+    }
+
+    /// Deepest leaf below wide node `n`; a leaf in the root's slots has depth 1.
+    std::size_t depth_of(std::uint32_t n) const {
+        if (nodes_.empty()) return 0;
+        std::size_t deepest = 0;
+        for (int lane = 0; lane < W; ++lane) {
+            if (!(nodes_[n].boxes.lo[0][lane] <= nodes_[n].boxes.hi[0][lane])) continue;  // unused slot
+            deepest = std::max(deepest, 1 + (nodes_[n].count[lane] ? 0 : depth_of(nodes_[n].child[lane])));
+        }
+        return deepest;
+    }
+
+    HugeVector<WideNode<W>> nodes_;
+    LeafTriangles triangles_;
+    double binary_sah_cost_ = 0;
+    bool robust_;
+    std::size_t degenerate_;
+};
+
+}  // namespace raybench
