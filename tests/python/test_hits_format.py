@@ -27,7 +27,7 @@ def test_closed_form_hits_and_conventions(cli, tmp_path):
         (0.25, 0.5, 1, 0, 0, -2, 0.6, 0.4),  # tmin > tmax: hits nothing
         (0.75, 0.75, 1, 0, 0, -1, 0, "inf"),  # outside the triangle (u + v > 1)
     ])
-    for kernel in ("mt", "wt", "mt64"):
+    for kernel in ("mt", "wt", "mt64", "wt64"):
         cli("trace", "--mesh", mesh, "--rays", rays, "--accel", f"brute:kernel={kernel}", "--out", out)
         hits = read_hits(out)
         assert hits.hit.tolist() == [True, True, True, True, False, False, False], kernel
@@ -49,7 +49,7 @@ def test_ties_go_to_the_lower_primitive_index(cli, tmp_path):
         (0.5, 0.5, -1, 0, 0, 1, 1.2, "inf"),  # past the edge: the duplicates, t = 1.5
         (3, 0.5, 1, 0, 0, -1, 0, "inf"),  # from above, outside the square: duplicates, t = 0.5
     ])
-    for kernel in ("mt", "wt", "mt64"):
+    for kernel in ("mt", "wt", "mt64", "wt64"):
         cli("trace", "--mesh", mesh, "--rays", rays, "--accel", f"brute:kernel={kernel}", "--out", out)
         hits = read_hits(out)
         assert hits.prim.tolist() == [0, 2, 2], kernel

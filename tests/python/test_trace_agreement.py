@@ -8,7 +8,8 @@ import pytest
 from formats import read_hits, read_mesh, read_rays
 from reference import Reference
 
-KERNELS = ["mt", "wt", "mt64"]
+KERNELS = ["mt", "wt", "mt64", "wt64"]
+DOUBLE_KERNELS = {"mt64", "wt64"}
 RAY_COUNT = 1000
 TRIS = 3000
 
@@ -29,7 +30,7 @@ EDGE_AIMED = "sphere-edge-aimed"
 # double reference only where it passes this close to an edge (relative to the
 # scene's diagonal). Measured: up to 1e-8 for the float kernels and 1e-16 for
 # mt64 on the edge-aimed rays; these leave a margin of 100 and more.
-EDGE_TOLERANCE = {"mt": 1e-6, "wt": 1e-6, "mt64": 1e-12}
+EDGE_TOLERANCE = {"mt": 1e-6, "wt": 1e-6, "mt64": 1e-12, "wt64": 1e-12}
 T_TIE = 1e-4  # relative t within which two triangles a ray hits tie
 # Errors allowed to a float kernel at normal incidence. Möller-Trumbore's
 # t = (c . Ng) / (d . Ng) with c = p0 - o carries a rounding error proportional
@@ -115,7 +116,7 @@ def t_errors(kernel, scene, got):
     # Nine significant digits read back to exactly the float that was printed.
     t = got.t.astype(np.float32).astype(np.float64)
     error = np.abs(t - ref.t)
-    if kernel == "mt64":
+    if kernel in DOUBLE_KERNELS:
         # A double kernel returns float(t): float rounding (half an ulp) and
         # 1e-9 beyond it.
         return error / (np.spacing(np.abs(ref.t).astype(np.float32)) / 2 + 1e-9 * np.abs(ref.t))
@@ -157,7 +158,7 @@ def test_closest_hit_matches_double_reference(cli, scene, kernel, tmp_path):
         problems.append(f"ray {i} prim {ref.prim[i]}: t {got.t[i]!r} vs {ref.t[i]!r}, "
                         f"u {got.u[i]} vs {ref.u[i]}, v {got.v[i]} vs {ref.v[i]}")
 
-    if kernel == "wt" and scene.kind == "edge-aimed":
+    if kernel in ("wt", "wt64") and scene.kind == "edge-aimed":
         # Watertight: a ray between two triangles of a closed mesh hits one.
         for i in np.nonzero(ref.hit & ~got.hit)[0]:
             problems.append(f"ray {i} leaks through the closed mesh near prim {ref.prim[i]}")
