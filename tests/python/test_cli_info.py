@@ -6,7 +6,15 @@ import pytest
 
 from formats import read_mesh
 
-COMMANDS = ["list", "gen", "rays", "trace"]
+# The commands of the contract that exist so far; `--help` is checked on
+# every command the program lists, these included.
+COMMANDS = ["list", "gen", "rays", "trace", "bench"]
+
+
+def listed_commands(help_text):
+    """The names under CLI11's "Subcommands:" heading."""
+    lines = help_text.split("Subcommands:", 1)[1].splitlines()[1:]
+    return [line.split()[0] for line in lines if line.startswith("  ") and line.split()]
 
 
 def test_list_shows_brute_with_its_kernel_parameter(cli):
@@ -18,19 +26,16 @@ def test_list_shows_brute_with_its_kernel_parameter(cli):
         assert kernel in out
 
 
-def test_top_level_help_names_every_command(cli):
-    result = cli("--help")
-    for command in COMMANDS:
-        assert command in result.stdout
-
-
-@pytest.mark.parametrize("command", COMMANDS)
-def test_help_works_on_every_command(cli, command):
-    result = cli(command, "--help")
-    assert result.stdout.strip() and result.stderr == ""
-    if command == "trace":
-        for flag in ("--mesh", "--rays", "--accel", "--query", "--out", "--stats"):
-            assert flag in result.stdout
+def test_help_works_on_every_command(cli):
+    top = cli("--help").stdout
+    commands = listed_commands(top)
+    assert set(COMMANDS) <= set(commands), f"--help lists {commands}"
+    for command in commands:
+        result = cli(command, "--help")
+        assert "Usage" in result.stdout and result.stderr == "", command
+    trace_help = cli("trace", "--help").stdout
+    for flag in ("--mesh", "--rays", "--accel", "--query", "--out", "--stats"):
+        assert flag in trace_help
 
 
 def test_trace_stats_file(cli, tmp_path):
