@@ -54,7 +54,10 @@ private:
             if (bounds_[p].lo[axis] <= split) below.push_back(p);
             if (bounds_[p].hi[axis] >= split) above.push_back(p);
         }
-        if (below.size() == n && above.size() == n) return writer_.leaf(prims);  // no progress
+        // Once most triangles straddle the plane the cell is smaller than its
+        // triangles: splitting on would only copy them (without this guard the
+        // object median reaches the depth bound with ~100 copies of each).
+        if (2 * (below.size() + above.size()) > 3 * n) return writer_.leaf(prims);
         prims = {};
 
         AABB below_cell = cell, above_cell = cell;
