@@ -12,10 +12,12 @@
 //
 // No mailbox: a triangle met again in a later cell is simply tested again.
 // Retesting is idempotent (the same ray and triangle give the same answer, and
-// best.t only shrinks), and measured on a 1M-triangle sphere a per-ray
-// direct-mapped cache of tested ids on the stack was slower than the repeated
-// tests it saved, since with Cleary's density a ray meets few repeats. A shared
-// global mailbox is ruled out anyway: it is not thread-safe.
+// best.t only shrinks). Measured on a 1M-triangle bumpy sphere with 1M random
+// rays, a per-ray direct-mapped cache of 8 (or 32) tested ids on the stack
+// saved only 4% (9%) of the triangle tests at res=auto and its closest-hit
+// rate was within run-to-run noise of the plain loop; without it every cell is
+// one call of the leaf loop all structures share. A global mailbox (one stamp
+// per triangle) is ruled out: it is not thread-safe.
 #include <cmath>
 
 #include "core/aabb.h"
@@ -58,7 +60,8 @@ public:
     BuildStats stats() const {
         BuildStats s;
         s.nodes = cells_.layout.cell_count();
-        for (std::size_t c = 0; c + 1 < cells_.offsets.size(); ++c) s.leaves += cells_.offsets[c + 1] > cells_.offsets[c];
+        for (std::size_t c = 0; c + 1 < cells_.offsets.size(); ++c)
+            s.leaves += cells_.offsets[c + 1] > cells_.offsets[c];
         s.triangle_references = cells_.prims.size();
         s.memory_bytes = (cells_.offsets.size() + cells_.prims.size()) * sizeof(std::uint32_t);
         s.geometry_bytes = cells_.tris.size() * sizeof(Triangle);
