@@ -34,16 +34,6 @@ bool parse_number(const std::string& text, ParamInfo::Number kind, double& out) 
     return ec == std::errc() && p == end && std::isfinite(out);
 }
 
-std::string describe_allowed(const ParamInfo& p) {
-    std::vector<std::string> alts = p.words;
-    if (p.number != ParamInfo::Number::none) {
-        std::ostringstream range;
-        range << (p.number == ParamInfo::Number::integer ? "an integer" : "a number") << " in [" << p.min << ", "
-              << p.max << "]";
-        alts.push_back(range.str());
-    }
-    return join(alts);
-}
 
 void check_value(const ParamInfo& p, const std::string& value) {
     for (const std::string& w : p.words)
@@ -52,10 +42,23 @@ void check_value(const ParamInfo& p, const std::string& value) {
     if (p.number != ParamInfo::Number::none && parse_number(value, p.number, x) && x >= p.min && x <= p.max)
         return;
     throw SpecError("unknown value '" + value + "' for '" + p.key + "', expected " +
-                    (p.number == ParamInfo::Number::none ? "one of " : "") + describe_allowed(p));
+                    (p.number == ParamInfo::Number::none ? "one of " : "") + describe_values(p));
 }
 
 }  // namespace
+
+std::string describe_values(const ParamInfo& p, const std::string& separator) {
+    std::string out;
+    for (const std::string& w : p.words) out += (out.empty() ? "" : separator) + w;
+    if (p.number != ParamInfo::Number::none) {
+        std::ostringstream range;
+        range.precision(12);
+        range << (p.number == ParamInfo::Number::integer ? "an integer" : "a number") << " in [" << p.min << ", "
+              << p.max << "]";
+        out += (out.empty() ? "" : separator) + range.str();
+    }
+    return out;
+}
 
 ParamInfo kernel_param() {
     return {"kernel", "mt",

@@ -71,6 +71,10 @@ const std::vector<AcceleratorInfo>& accelerator_registry();
 /// (listing the valid ones), a bad value (listing what is allowed).
 Spec parse_spec(const std::string& text);
 
+/// The values a parameter accepts, e.g. "mt, wt, mt64" or "auto, an integer
+/// in [1, 4096]", joined by `separator`.
+std::string describe_values(const ParamInfo& param, const std::string& separator = ", ");
+
 /// The `kernel=` parameter shared by every in-house structure.
 ParamInfo kernel_param();
 

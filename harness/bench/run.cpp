@@ -224,29 +224,27 @@ private:
     bool failed_ = false;
 };
 
-std::vector<BenchCase> select(const Sweep& sweep, const BenchOptions& o) {
+}  // namespace
+
+std::vector<BenchCase> select_cases(const Sweep& sweep, const std::string& filter, Shard shard) {
     std::vector<BenchCase> all = expand(sweep);
     std::vector<BenchCase> out;
-    const std::regex filter(o.filter.empty() ? ".*" : o.filter);
-    // Shards cut the full expansion (before the filter), so the shards of a
-    // sweep are disjoint and together cover it whatever the filter.
+    std::regex re;
+    try {
+        re = std::regex(filter.empty() ? ".*" : filter);
+    } catch (const std::regex_error& e) {
+        throw std::invalid_argument("--filter '" + filter + "': " + e.what());
+    }
     for (std::size_t i = 0; i < all.size(); ++i)
-        if (int(i % std::size_t(o.shard.count)) == o.shard.index - 1 && std::regex_search(all[i].name(), filter))
+        if (int(i % std::size_t(shard.count)) == shard.index - 1 && std::regex_search(all[i].name(), re))
             out.push_back(all[i]);
     return out;
 }
 
-}  // namespace
-
 int run_bench(const BenchOptions& o) {
     Sweep sweep = load_sweep(o.config);
     if (o.threads) sweep.threads = {*o.threads};
-    std::vector<BenchCase> cases;
-    try {
-        cases = select(sweep, o);
-    } catch (const std::regex_error& e) {
-        throw std::invalid_argument("--filter '" + o.filter + "': " + e.what());
-    }
+    std::vector<BenchCase> cases = select_cases(sweep, o.filter, o.shard);
     if (cases.empty()) throw std::invalid_argument(o.config + ": no benchmark matches the filter and shard");
 
     SceneCache cache(o.cache_dir.empty() ? SceneCache::default_dir() : std::filesystem::path(o.cache_dir));

@@ -2,6 +2,9 @@
 // `raybench bench`: a sweep run on Google Benchmark.
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "bench/sweep.h"
 
 namespace raybench {
 
@@ -19,6 +22,11 @@ struct BenchOptions {
     Shard shard;
     std::string cache_dir;      ///< empty = SceneCache::default_dir()
 };
+
+/// The cases of `sweep` in `shard` whose names match `filter`. Shards cut the
+/// full expansion before the filter, so a sweep's shards are disjoint and
+/// together cover it whatever the filter.
+std::vector<BenchCase> select_cases(const Sweep& sweep, const std::string& filter, Shard shard);
 
 /// Returns the process exit code.
 int run_bench(const BenchOptions& options);

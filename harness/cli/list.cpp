@@ -11,24 +11,13 @@
 namespace raybench::cli {
 namespace {
 
-std::string allowed(const ParamInfo& p) {
-    std::string out;
-    for (const std::string& w : p.words) out += (out.empty() ? "" : "|") + w;
-    if (p.number != ParamInfo::Number::none) {
-        std::ostringstream range;
-        range << (p.number == ParamInfo::Number::integer ? "int" : "real") << " in [" << p.min << ", " << p.max
-              << "]";
-        out += (out.empty() ? "" : "|") + range.str();
-    }
-    return out;
-}
-
 void print_list() {
+    std::cout.precision(12);
     std::cout << "Accelerators (SPEC = name[:key=value,...]):\n";
     for (const AcceleratorInfo& a : accelerator_registry()) {
         std::cout << "  " << a.name << "  - " << a.help << "\n";
         for (const ParamInfo& p : a.params)
-            std::cout << "      " << p.key << "=" << allowed(p) << "  (default " << p.default_value << ")  "
+            std::cout << "      " << p.key << "=" << describe_values(p, "|") << "  (default " << p.default_value << ")  "
                       << p.help << "\n";
     }
     std::cout << "\nGenerators (raybench gen NAME --set key=value):\n";

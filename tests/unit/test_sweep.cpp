@@ -1,0 +1,156 @@
+// Sweep files: expansion, names, shards, and every class of bad file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "bench/run.h"
+#include "bench/sweep.h"
+
+using namespace raybench;
+
+namespace {
+
+class SweepFile : public ::testing::Test {
+protected:
+    std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                ("raybench-sweep-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                 "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    void SetUp() override { std::filesystem::create_directories(dir); }
+    void TearDown() override { std::filesystem::remove_all(dir); }
+
+    std::string write(const std::string& text) {
+        const std::string path = (dir / "sweep.toml").string();
+        std::ofstream(path) << text;
+        return path;
+    }
+    /// The SweepError message for `text`, or "" if it loads.
+    std::string error_of(const std::string& text) {
+        try {
+            load_sweep(write(text));
+        } catch (const SweepError& e) {
+            return e.what();
+        }
+        return "";
+    }
+};
+
+const std::string good_run = R"([run]
+accels = ["brute", "bvh:split=median", "embree:quality=low"]
+queries = ["closest", "any"]
+threads = [1, 2]
+repetitions = 2
+)";
+
+const std::string two_scenes = R"(
+[[scene]]
+name = "sphere"
+generator = "sphere"
+tris = [100, 1000, 10_000]
+set = { bumps = 0.05 }
+rays = "random"
+ray_count = 500
+seed = 3
+
+[[scene]]
+name = "flat"
+generator = "terrain"
+tris = 2000
+rays = "camera"
+)";
+
+TEST_F(SweepFile, ExpandsEveryCombinationWithStableNames) {
+    const Sweep sweep = load_sweep(write(good_run + two_scenes));
+    ASSERT_EQ(sweep.scenes.size(), 2u);
+    EXPECT_EQ(sweep.scenes[0].tris, (std::vector<std::size_t>{100, 1000, 10000}));
+    EXPECT_EQ(sweep.scenes[1].ray_count, 100000u);  // default
+    EXPECT_EQ(sweep.sha256.size(), 64u);
+    const auto cases = expand(sweep);
+    // (3 + 1 sizes) x 3 accels x 2 queries x 2 thread counts
+    ASSERT_EQ(cases.size(), 4u * 3 * 2 * 2);
+    EXPECT_EQ(cases.front().name(), "sphere/100/random/brute/closest/1");
+    EXPECT_EQ(cases.back().name(), "flat/2000/camera/embree:quality=low/any/2");
+    std::set<std::string> names;
+    for (const BenchCase& c : cases) names.insert(c.name());
+    EXPECT_EQ(names.size(), cases.size());
+}
+
+TEST_F(SweepFile, ShardsAreDisjointAndCoverTheSweep) {
+    const Sweep sweep = load_sweep(write(good_run + two_scenes));
+    const auto all = expand(sweep);
+    for (int n : {1, 2, 3, 7, 100}) {
+        std::multiset<std::string> seen;
+        for (int i = 1; i <= n; ++i)
+            for (const BenchCase& c : select_cases(sweep, "", Shard{i, n})) seen.insert(c.name());
+        EXPECT_EQ(seen.size(), all.size()) << n << " shards";
+        for (const BenchCase& c : all) EXPECT_EQ(seen.count(c.name()), 1u) << c.name();
+    }
+}
+
+TEST_F(SweepFile, FilterSelectsByRegex) {
+    const Sweep sweep = load_sweep(write(good_run + two_scenes));
+    for (const BenchCase& c : select_cases(sweep, "^flat/.*/any/", Shard{}))
+        EXPECT_EQ(c.name().rfind("flat/", 0), 0u) << c.name();
+    EXPECT_EQ(select_cases(sweep, "^flat/.*/any/", Shard{}).size(), 3u * 2);
+    EXPECT_THROW(select_cases(sweep, "([", Shard{}), std::invalid_argument);
+}
+
+TEST(Shard, ParsesOnlyValidFractions) {
+    EXPECT_EQ(Shard::parse("2/5").index, 2);
+    EXPECT_EQ(Shard::parse("2/5").count, 5);
+    for (const char* bad : {"0/2", "3/2", "1/0", "1", "a/b", "1/2x", "-1/2"})
+        EXPECT_THROW(Shard::parse(bad), std::invalid_argument) << bad;
+}
+
+/// Each bad file must fail with the file, the line and what is wrong.
+TEST_F(SweepFile, BadFilesNameTheFileLineAndKey) {
+    struct Case {
+        std::string text, expected_fragment;
+        int line;
+    };
+    const std::string scene = "[[scene]]\nname = \"s\"\ngenerator = \"sphere\"\n";
+    const std::vector<Case> cases = {
+        {"[run]\naccels = [\"brute\"]\nacels = 1\n" + scene, "unknown key 'acels' in [run]", 3},
+        {"[run]\naccels = [\"bvh:split=foo\"]\n" + scene, "unknown value 'foo' for 'split'", 2},
+        {"[run]\naccels = [\"nosuch\"]\n" + scene, "unknown accelerator 'nosuch'", 2},
+        {"[run]\naccels = [\"brute\"]\nthreads = \"two\"\n" + scene, "'threads' must be", 3},
+        {"[run]\naccels = [\"brute\"]\nqueries = [\"nearest\"]\n" + scene, "unknown query 'nearest'", 3},
+        {"[run]\naccels = [\"brute\"]\nrepetitions = 0\n" + scene, "'repetitions' must be at least 1", 3},
+        {"[run]\naccels = [\"brute\"]\n[[scene]]\nname = \"s\"\ngenerator = \"cube\"\n", "unknown generator 'cube'", 5},
+        {"[run]\naccels = [\"brute\"]\n" + scene + "set = { bumpz = 1 }\n", "unknown parameter 'bumpz'", 6},
+        {"[run]\naccels = [\"brute\"]\n" + scene + "set = { bumps = 7 }\n", "'bumps' = 7 is outside", 6},
+        {"[run]\naccels = [\"brute\"]\n" + scene + "set = { bumps = \"big\" }\n", "must be a number", 6},
+        {"[run]\naccels = [\"brute\"]\n" + scene + "tris = -5\n", "'tris' must be positive", 6},
+        {"[run]\naccels = [\"brute\"]\n" + scene + "tris = [100, \"many\"]\n", "every item of 'tris'", 6},
+        {"[run]\naccels = [\"brute\"]\n" + scene + "rays = \"lasers\"\n", "unknown ray kind 'lasers'", 6},
+        {"[run]\naccels = [\"brute\"]\n" + scene + "colour = 1\n", "unknown key 'colour' in [[scene]]", 6},
+        {"[run]\naccels = [\"brute\"]\n" + scene + "mesh = \"x.ply\"\n", "exactly one of 'generator' and 'mesh'", 3},
+        {"[run]\naccels = [\"brute\"]\n" + scene + scene, "scene name 's' used twice", 6},
+        {"[run]\naccels = [\"brute\"]\n", "at least one [[scene]]", 0},
+        {scene, "missing [run]", 0},
+        {"[run]\naccels = [\"brute\"\n", "", 2},  // malformed TOML: toml++'s own message
+        {"[runn]\n", "unknown key 'runn' in the sweep file", 1},
+    };
+    for (const Case& c : cases) {
+        const std::string e = error_of(c.text);
+        ASSERT_NE(e, "") << c.text;
+        EXPECT_NE(e.find("sweep.toml"), std::string::npos) << e;
+        EXPECT_NE(e.find(c.expected_fragment), std::string::npos) << e;
+        if (c.line > 0) EXPECT_NE(e.find("sweep.toml:" + std::to_string(c.line) + ":"), std::string::npos) << e;
+    }
+}
+
+TEST_F(SweepFile, MissingFileIsAnError) {
+    EXPECT_THROW(load_sweep((dir / "nope.toml").string()), SweepError);
+}
+
+TEST(ShippedSweeps, AllLoad) {
+    for (const char* name : {"quick", "nightly", "full", "tradeoff"}) {
+        const std::string path = std::string(RAYBENCH_SOURCE_DIR) + "/scripts/sweeps/" + name + ".toml";
+        EXPECT_NO_THROW(load_sweep(path)) << path;
+        EXPECT_FALSE(expand(load_sweep(path)).empty()) << path;
+    }
+}
+
+}  // namespace
