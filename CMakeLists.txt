@@ -30,6 +30,10 @@ if(RAYBENCH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Before find_package(CGAL): CGAL's config declares BUILD_TESTING with a
+# default of OFF, which would otherwise win on a fresh configure.
+include(CTest)
+
 find_package(embree 3.13 REQUIRED)
 find_package(CGAL REQUIRED)
 # CGAL ships a FindOpenMesh.cmake of its own; take OpenMesh's config instead.
@@ -47,7 +51,6 @@ add_subdirectory(accels)
 add_subdirectory(datasets_gen)
 add_subdirectory(harness)
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
