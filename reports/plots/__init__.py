@@ -1,0 +1,55 @@
+"""Every plot of the report: a function (benchmarks, palette) -> Figure, or
+None when the results hold no data for it, and the sweep that provides it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+from . import accuracy, amortization, build, grid_resolution, memory, scaling, throughput, traversal
+
+
+@dataclass(frozen=True)
+class Plot:
+    id: str  # file name stem
+    title: str
+    make: Callable
+    caption: str
+    provided_by: str  # shown instead of the plot when its data is absent
+
+
+ALL = [
+    Plot("throughput", "Rays per second", throughput.throughput,
+         "Speed against scene size (log-log), each structure at its lowest thread count.",
+         "any sweep, e.g. scripts/sweeps/quick.toml"),
+    Plot("throughput_ratio", "Rays per second relative to Embree", throughput.throughput_ratio,
+         f"Speed divided by {throughput.BASELINE}'s on the same scene, size, query and threads; above 1 is faster.",
+         f"a sweep that includes {throughput.BASELINE} (scripts/sweeps/quick.toml, nightly.toml, full.toml)"),
+    Plot("build_time", "Build time", build.build_time,
+         "Build time against triangle count (log-log); the legend gives the least-squares exponent k of N^k.",
+         "any sweep; the exponent needs two or more sizes (scripts/sweeps/nightly.toml, full.toml)"),
+    Plot("bytes_per_triangle", "Memory", memory.bytes_per_triangle,
+         "Bytes per triangle: the structure plus the triangles it keeps.",
+         "any sweep, e.g. scripts/sweeps/quick.toml"),
+    Plot("nodes_per_ray", "Nodes visited per ray", traversal.nodes_per_ray,
+         "From the counting traversal, in-house structures only.",
+         "a sweep with in-house structures (grid, kdtree, bvh, brute)"),
+    Plot("tris_per_ray", "Triangles tested per ray", traversal.tris_per_ray,
+         "From the counting traversal, in-house structures only.",
+         "a sweep with in-house structures (grid, kdtree, bvh, brute)"),
+    Plot("grid_resolution", "Grid resolution", grid_resolution.grid_resolution,
+         "Uniform grid speed and memory against resolution at the largest size; res=auto as level lines.",
+         "a sweep with two or more fixed grid resolutions (scripts/sweeps/full.toml)"),
+    Plot("kdtree_median_vs_mom", "kd-tree: nth_element against median of medians", build.kdtree_median_vs_mom,
+         "The same tree built by two selection algorithms: only the build time differs.",
+         "a sweep with kdtree:split=median and kdtree:split=mom (scripts/sweeps/nightly.toml, full.toml)"),
+    Plot("speed_accuracy_front", "Speed against accuracy", accuracy.speed_accuracy_front,
+         "Each configuration at the largest size; the black line is the Pareto front, faded points are dominated.",
+         "scripts/sweeps/tradeoff.toml"),
+    Plot("total_time", "Total time: build plus N rays", amortization.total_time,
+         "Build time plus N times the measured time per ray; circles mark where a SAH build starts to pay.",
+         "any sweep, e.g. scripts/sweeps/quick.toml"),
+    Plot("thread_scaling", "Thread scaling", scaling.thread_scaling,
+         "Rays per second against tracing threads at the largest size.",
+         "a sweep with two or more thread counts (scripts/sweeps/full.toml)"),
+]

@@ -1,0 +1,48 @@
+"""Rays per second against scene size, absolute and relative to Embree."""
+
+from __future__ import annotations
+
+from .panels import at_base_threads, panel_title, size_figure
+
+BASELINE = "embree:quality=medium"
+
+
+def _key(b):
+    return (b.scene, b.rays, b.query, b.threads)
+
+
+def _title(k):
+    return panel_title(k[0], k[1], k[2], f"{k[3]} thread{'s' if k[3] > 1 else ''}")
+
+
+def throughput(benchmarks, palette):
+    return size_figure(at_base_threads(benchmarks), palette, lambda b: b.counter("rays_per_second"), _key, _title,
+                       "rays per second")
+
+
+def baseline_label(benchmarks):
+    """The canonical label of `embree:quality=medium` (the sweep may spell it
+    with its defaults), or None if it was not measured."""
+    for b in benchmarks:
+        if b.spec == BASELINE or (b.family == "embree" and b.spec == "embree"):
+            return b.label
+    return None
+
+
+def throughput_ratio(benchmarks, palette):
+    """rays/s over the baseline's at the same scene, size, query and threads."""
+    label = baseline_label(benchmarks)
+    if label is None:
+        return None
+    base = {(b.scene, b.tris, b.rays, b.query, b.threads): b.counter("rays_per_second")
+            for b in benchmarks if b.label == label}
+
+    def ratio(b):
+        r, ref = b.counter("rays_per_second"), base.get((b.scene, b.tris, b.rays, b.query, b.threads))
+        return r / ref if r and ref else None
+
+    fig = size_figure(at_base_threads(benchmarks), palette, ratio, _key, _title, f"rays/s relative to {BASELINE}")
+    if fig:
+        for ax in fig.axes:
+            ax.axhline(1.0, color="black", linewidth=0.8, alpha=0.5)
+    return fig
