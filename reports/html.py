@@ -31,7 +31,8 @@ CONTEXT_KEYS = [
 STYLE = """
 body { font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 1500px; padding: 0 1em; color: #222; }
 h1 { margin-bottom: 0.2em; } h2 { margin-top: 1.6em; border-bottom: 1px solid #ddd; padding-bottom: 0.2em; }
-nav a { margin-right: 1em; white-space: nowrap; }
+nav { display: flex; flex-wrap: wrap; gap: 0.3em 1.2em; }
+.scroll { overflow-x: auto; }
 table { border-collapse: collapse; font-size: 0.85em; }
 th, td { border: 1px solid #ddd; padding: 0.25em 0.5em; text-align: left; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
@@ -77,6 +78,8 @@ def _context_value(key, value):
     if key == "caches" and isinstance(value, list):
         return ", ".join(f"L{c.get('level')} {c.get('type', '').lower()} {c.get('size', 0) // 1024} KiB"
                          + (f" (shared by {c['num_sharing']})" if c.get("num_sharing", 1) > 1 else "") for c in value)
+    if key == "memory_total" and str(value).endswith(" kB") and str(value)[:-3].isdigit():
+        return f"{int(str(value)[:-3]) / 2**20:.1f} GiB"
     if isinstance(value, list):
         return ", ".join(f"{v:.2f}" if isinstance(v, float) else str(v) for v in value)
     return str(value)
@@ -106,8 +109,8 @@ def sortable_table(columns, rows, table_id):
             else:
                 cells.append(f"<td>{e(str(v))}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
-    return (f"<table class=\"sortable\" id=\"{table_id}\"><thead><tr>{head}</tr></thead>"
-            f"<tbody>{''.join(body)}</tbody></table>")
+    return (f"<div class=\"scroll\"><table class=\"sortable\" id=\"{table_id}\"><thead><tr>{head}</tr></thead>"
+            f"<tbody>{''.join(body)}</tbody></table></div>")
 
 
 BENCHMARK_COLUMNS = [
