@@ -1,0 +1,97 @@
+"""reports compare: a real 20% slowdown is flagged, noise alone is not;
+other machines are refused unless forced; garbage exits 2."""
+
+import contextlib
+import io
+import json
+import math
+import random
+from types import SimpleNamespace
+
+import pytest
+
+from test_reports import make_results, write
+
+from reports.__main__ import main
+
+
+def compare(*args):
+    """python3 -m reports compare ARGS, in this process (scipy loads once)."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = main(["compare", *map(str, args)])
+    return SimpleNamespace(returncode=rc, stdout=out.getvalue(), stderr=err.getvalue())
+
+
+def slowed(data, factor, names, seed=7, noise=0.02):
+    """A copy with the named benchmarks' repetitions scaled by factor, each
+    with fresh noise (a new run of the same code would have its own)."""
+    out = json.loads(json.dumps(data))
+    rng = random.Random(seed)
+    for e in out["benchmarks"]:
+        if e.get("run_name") in names and e["run_type"] == "iteration":
+            e["real_time"] *= factor * math.exp(rng.gauss(0, noise))
+    return out
+
+
+SMALL = dict(specs=["bvh:split=sah-binned", "kdtree:split=sah", "embree:quality=medium"], tris=[1000, 10000],
+             threads=(1,), queries=("closest",))
+
+
+@pytest.fixture
+def base(tmp_path):
+    return make_results(reps=6, seed=1, **SMALL)
+
+
+def test_twenty_percent_slowdown_is_flagged(tmp_path, base):
+    target = "sphere/10000/random/kdtree:split=sah/closest/1"
+    new = slowed(make_results(reps=6, seed=2, **SMALL), 1.2, {target})
+    r = compare(write(tmp_path / "a.json", base), write(tmp_path / "b.json", new))
+    assert r.returncode == 1, r.stdout + r.stderr
+    flagged = [ln for ln in r.stdout.splitlines() if "REGRESSION" in ln]
+    assert len(flagged) == 1 and target in flagged[0]
+    change = float(flagged[0].split("|")[4].strip().rstrip("%"))
+    assert change == pytest.approx(20, abs=5)
+
+
+def test_noise_alone_is_not_flagged(tmp_path, base):
+    for seed in range(2, 6):  # fresh noise each time, same code
+        r = compare(write(tmp_path / "a.json", base), write(tmp_path / "b.json", make_results(reps=6, seed=seed, **SMALL)))
+        assert r.returncode == 0, r.stdout
+        assert "REGRESSION" not in r.stdout
+
+
+def test_three_repetitions_cannot_reach_alpha(tmp_path):
+    base = make_results(reps=3, seed=1, **SMALL)
+    new = slowed(make_results(reps=3, seed=2, **SMALL), 1.5, {b["run_name"] for b in base["benchmarks"]})
+    r = compare(write(tmp_path / "a.json", base), write(tmp_path / "b.json", new))
+    assert r.returncode == 0  # 50% slower everywhere, but p >= 0.1 > alpha
+    assert "smallest p" in r.stdout and "0.1" in r.stdout
+
+
+def test_other_machine_refused_unless_forced(tmp_path, base):
+    other = json.loads(json.dumps(base))
+    other["context"]["machine_fingerprint"] = "ffffffffffffffff"
+    a, b = write(tmp_path / "a.json", base), write(tmp_path / "b.json", other)
+    r = compare(a, b)
+    assert r.returncode == 2 and "another machine" in r.stderr and "--force" in r.stderr
+    r = compare(a, b, "--force")
+    assert r.returncode == 0 and "different machines" in r.stdout
+
+
+@pytest.mark.parametrize("content", ["not json {", '{"benchmarks": []}', '[1, 2]',
+                                     '{"context": {}, "benchmarks": [{"name": "x", "real_time": "slow"}]}'])
+def test_garbage_exits_2(tmp_path, base, content):
+    bad = tmp_path / "bad.json"
+    bad.write_text(content)
+    r = compare(write(tmp_path / "a.json", base), bad)
+    assert r.returncode == 2 and "bad.json" in r.stderr, r.stderr
+
+
+def test_missing_file_and_nothing_in_common_exit_2(tmp_path, base):
+    a = write(tmp_path / "a.json", base)
+    r = compare(a, tmp_path / "missing.json")
+    assert r.returncode == 2 and "missing.json" in r.stderr
+    other = make_results(reps=3, specs=["cgal"], tris=[1000], threads=(1,), queries=("closest",))
+    r = compare(a, write(tmp_path / "c.json", other))
+    assert r.returncode == 2 and "no benchmark in common" in r.stderr
