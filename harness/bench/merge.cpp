@@ -5,9 +5,11 @@
 #include <fstream>
 #include <iomanip>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "atomic_file.h"
+#include "bench/json_text.h"
 
 namespace raybench {
 namespace {
@@ -16,7 +18,9 @@ nlohmann::json read_json(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw std::runtime_error(path + ": cannot open");
     try {
-        nlohmann::json j = nlohmann::json::parse(in);
+        std::stringstream text;
+        text << in.rdbuf();
+        nlohmann::json j = nlohmann::json::parse(non_finite_to_null(text.str()));
         if (!j.contains("context") || !j.contains("benchmarks") || !j["benchmarks"].is_array())
             throw std::runtime_error("not a Google Benchmark result file (no context or benchmarks)");
         return j;

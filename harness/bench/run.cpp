@@ -10,12 +10,16 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <map>
 #include <regex>
 #include <unistd.h>
 
 #include "accuracy.h"
+#include "atomic_file.h"
+#include "bench/json_text.h"
 #include "bench/sweep.h"
 #include "context.h"
 #include "generators/generator.h"
@@ -280,7 +284,14 @@ int run_bench(const BenchOptions& o) {
             std::cerr << "raybench: error: some benchmarks failed (see above); " << o.out << " not written\n";
             return 1;
         }
-        std::filesystem::rename(temp, o.out);
+        std::ifstream in(temp);
+        std::stringstream text;
+        text << in.rdbuf();
+        in.close();
+        std::remove(temp.c_str());
+        AtomicFile file(o.out);
+        file.stream() << non_finite_to_null(text.str());
+        file.commit();
     }
     return runner.failed() ? 1 : 0;
 }

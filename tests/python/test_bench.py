@@ -1,0 +1,143 @@
+"""`raybench bench` and `raybench merge` through the real CLI: Google
+Benchmark's JSON schema, accuracy counters, shards, merge refusals, and
+Google Benchmark's own tools/compare.py reading raybench's results."""
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+SWEEP = """
+[run]
+accels = ["brute:kernel=mt", "brute:kernel=wt", "bvh:split=sah-binned", "embree:quality=medium"]
+queries = ["closest", "any"]
+threads = [1]
+repetitions = 2
+build_repetitions = 1
+min_time = 0.01
+
+[[scene]]
+name = "ball"
+generator = "sphere"
+tris = [400]
+rays = "random"
+ray_count = 300
+seed = 5
+"""
+
+COUNTERS = ["rays_per_second", "build_seconds", "memory_bytes", "bytes_per_triangle", "misses", "false_hits",
+            "wrong_prim", "max_rel_t_error", "p99_rel_t_error"]
+
+
+def run_bench(cli, tmp_path, sweep_text, *extra, name="results.json"):
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text(sweep_text)
+    out = tmp_path / name
+    cli("bench", "--config", sweep, "--out", out, "--cache", tmp_path / "cache", *extra)
+    return json.loads(out.read_text())
+
+
+@pytest.fixture(scope="module")
+def results(cli, tmp_path_factory):
+    return run_bench(cli, tmp_path_factory.mktemp("bench"), SWEEP)
+
+
+def test_json_follows_google_benchmarks_schema(results):
+    context = results["context"]
+    for key in ["date", "num_cpus", "caches", "raybench_git_commit", "sweep_sha256", "raybench_compiler",
+                "raybench_cxx_flags", "cpu_model", "machine_fingerprint", "embree_version", "cgal_version",
+                "openmesh_version"]:
+        assert key in context, key
+    assert len(context["sweep_sha256"]) == 64
+    benchmarks = results["benchmarks"]
+    names = {b["run_name"] for b in benchmarks}
+    assert len(names) == 4 * 2
+    assert "ball/400/random/bvh:split=sah-binned/closest/1" in names
+    for b in benchmarks:
+        assert b["run_type"] in ("iteration", "aggregate")
+        assert isinstance(b["real_time"], (int, float)) and b["real_time"] > 0
+        assert b["time_unit"] == "ms"
+        if b["run_type"] == "aggregate":
+            assert b["aggregate_name"] in ("mean", "median", "stddev", "cv")
+            continue
+        for counter in COUNTERS:
+            assert counter in b, (b["name"], counter)
+        assert b["rays_per_second"] > 0
+        assert b["memory_bytes"] > 0
+    iterations = [b for b in benchmarks if b["run_type"] == "iteration"]
+    assert len(iterations) == 4 * 2 * 2  # two repetitions each
+    # The counting traversal exists for in-house structures only.
+    bvh = next(b for b in iterations if b["run_name"].startswith("ball/400/random/bvh"))
+    assert bvh["nodes_per_ray"] > 0 and bvh["tris_per_ray"] > 0
+    assert "sah_cost" in bvh
+
+
+def test_accuracy_counters_against_the_reference(results):
+    iterations = [b for b in results["benchmarks"] if b["run_type"] == "iteration"]
+    # On random rays every structure agrees with the double reference up to
+    # rays that graze an edge; the watertight kernel in float is exact here.
+    for b in iterations:
+        assert b["misses"] + b["false_hits"] + b["wrong_prim"] <= 3, b["name"]
+        assert b["max_rel_t_error"] < 1e-4, b["name"]
+    wt = [b for b in iterations if "kernel=wt" in b["run_name"] and b["run_name"].endswith("/closest/1")]
+    assert wt and all(b["misses"] == 0 and b["false_hits"] == 0 for b in wt)
+
+
+def test_shards_merge_to_the_unsharded_benchmark_set(cli, tmp_path, results):
+    a = run_bench(cli, tmp_path, SWEEP, "--shard", "1/3", name="a.json")
+    b = run_bench(cli, tmp_path, SWEEP, "--shard", "2/3", name="b.json")
+    c = run_bench(cli, tmp_path, SWEEP, "--shard", "3/3", name="c.json")
+    names = [{x["run_name"] for x in r["benchmarks"]} for r in (a, b, c)]
+    assert not (names[0] & names[1]) and not (names[1] & names[2]) and not (names[0] & names[2])
+    cli("merge", tmp_path / "a.json", tmp_path / "b.json", tmp_path / "c.json", "--out", tmp_path / "all.json")
+    merged = json.loads((tmp_path / "all.json").read_text())
+    key = lambda r: sorted((x["name"], x["run_type"], x.get("aggregate_name", "")) for x in r["benchmarks"])
+    assert key(merged) == key(results)
+
+
+def test_merge_refuses_mixed_machines_and_duplicates(cli, tmp_path, results):
+    a = tmp_path / "a.json"
+    a.write_text(json.dumps(results))
+    other = json.loads(json.dumps(results))
+    other["context"]["machine_fingerprint"] = "0000000000000000"
+    b = tmp_path / "b.json"
+    b.write_text(json.dumps(other))
+    out = tmp_path / "all.json"
+    r = cli("merge", a, b, "--out", out, ok=False)
+    assert r.returncode == 1 and "another machine" in r.stderr and not out.exists()
+    r = cli("merge", a, a, "--out", out, ok=False)
+    assert r.returncode == 1 and "already in an earlier file" in r.stderr and not out.exists()
+
+
+def test_bad_sweeps_fail_before_running(cli, tmp_path):
+    sweep = tmp_path / "bad.toml"
+    sweep.write_text(SWEEP.replace('"bvh:split=sah-binned"', '"bvh:split=foo"'))
+    out = tmp_path / "r.json"
+    r = cli("bench", "--config", sweep, "--out", out, "--cache", tmp_path / "cache", ok=False)
+    assert r.returncode == 1
+    assert "bad.toml:3:" in r.stderr and "unknown value 'foo' for 'split'" in r.stderr
+    assert r.stdout == "" and not out.exists()
+
+
+def test_progress_goes_to_stderr_only(cli, tmp_path):
+    sweep = tmp_path / "s.toml"
+    sweep.write_text(SWEEP)
+    r = cli("bench", "--config", sweep, "--filter", "bvh", "--cache", tmp_path / "cache")
+    assert "[1/2 " in r.stderr and "[2/2 " in r.stderr
+    assert "elapsed" not in r.stdout and "ball/400/random/bvh" in r.stdout
+
+
+def test_google_benchmark_compare_reads_two_result_files(results, tmp_path):
+    compare = Path("/usr/share/benchmark/compare.py")
+    if not compare.is_file():
+        pytest.fail(f"{compare} missing: Debian's libbenchmark-tools provides it (scripts/setup installs it)",
+                    pytrace=False)
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    a.write_text(json.dumps(results))
+    b.write_text(json.dumps(results))
+    r = subprocess.run(["python3", str(compare), "benchmarks", str(a), str(b)], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "ball/400/random/bvh:split=sah-binned/closest/1" in r.stdout
