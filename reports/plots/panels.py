@@ -79,6 +79,11 @@ def figure_legend(fig, axes):
             handle.set_alpha(1.0)  # a point faded in a panel is still its spec's key
 
 
+def _plain(v):
+    """A plotted value as JSON: dates as ISO 8601 text, numbers as floats."""
+    return v.isoformat() if hasattr(v, "isoformat") else float(v)
+
+
 def series(fig) -> list[dict]:
     """The labelled lines of each visible panel: what the figure shows, as data."""
     out = []
@@ -86,7 +91,7 @@ def series(fig) -> list[dict]:
         if not ax.get_visible() or not ax.get_lines():
             continue
         lines = [
-            {"label": ln.get_label(), "x": [float(v) for v in ln.get_xdata()], "y": [float(v) for v in ln.get_ydata()],
+            {"label": ln.get_label(), "x": [_plain(v) for v in ln.get_xdata()], "y": [_plain(v) for v in ln.get_ydata()],
              "alpha": ln.get_alpha()}
             for ln in ax.get_lines()
             if not ln.get_label().startswith("_")
