@@ -6,10 +6,25 @@ add_library(datasets_gen STATIC
   generators/sphere.cpp
   generators/soup.cpp
   generators/terrain.cpp
+  generators/torus.cpp
+  generators/teapot_stadium.cpp
+  generators/clusters.cpp
+  generators/slivers.cpp
+  generators/city.cpp
+  generators/menger.cpp
+  generators/fan.cpp
+  generators/plane.cpp
+  generators/coplanar.cpp
   rays/registry.cpp
   rays/random.cpp
   rays/camera.cpp
   rays/inside.cpp
+  rays/surface_points.cpp
+  rays/diffuse.cpp
+  rays/shadow.cpp
+  rays/edges.cpp
+  rays/grazing.cpp
+  rays/axis.cpp
 )
 target_include_directories(datasets_gen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(datasets_gen PUBLIC accels PRIVATE OpenMeshCore)

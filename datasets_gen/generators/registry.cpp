@@ -116,6 +116,15 @@ const std::vector<GeneratorInfo>& generator_registry() {
         with_common(sphere_generator()),
         with_common(soup_generator()),
         with_common(terrain_generator()),
+        with_common(torus_generator()),
+        with_common(teapot_stadium_generator()),
+        with_common(clusters_generator()),
+        with_common(slivers_generator()),
+        with_common(city_generator()),
+        with_common(menger_generator()),
+        with_common(fan_generator()),
+        with_common(plane_generator()),
+        with_common(coplanar_generator()),
     };
     return registry;
 }

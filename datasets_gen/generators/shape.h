@@ -29,5 +29,14 @@ struct ShapeGenerator {
 ShapeGenerator sphere_generator();
 ShapeGenerator soup_generator();
 ShapeGenerator terrain_generator();
+ShapeGenerator torus_generator();
+ShapeGenerator teapot_stadium_generator();
+ShapeGenerator clusters_generator();
+ShapeGenerator slivers_generator();
+ShapeGenerator city_generator();
+ShapeGenerator menger_generator();
+ShapeGenerator fan_generator();
+ShapeGenerator plane_generator();
+ShapeGenerator coplanar_generator();
 
 }  // namespace raybench
