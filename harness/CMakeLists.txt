@@ -28,3 +28,7 @@ add_executable(raybench
   cli/bench.cpp
 )
 target_link_libraries(raybench PRIVATE raybench_harness CLI11::CLI11)
+
+# Measures what the harness adds over a bare timing loop (issue notes).
+add_executable(raybench_overhead bench/overhead_main.cpp)
+target_link_libraries(raybench_overhead PRIVATE raybench_harness)

@@ -1,0 +1,93 @@
+// raybench_overhead: what the harness adds over a hand-written timing loop
+// around the same structure on the same rays, in one process.
+//
+//   build/bin/raybench_overhead [SPEC] [TRIS] [RAYS] [ROUNDS]
+//
+// Three ways of timing one closest-hit pass over the rays, interleaved round
+// by round so that machine noise hits all three alike: a bare loop calling
+// intersect() once on the whole batch; the harness's Tracer (batches, FTZ,
+// reusable buffers); and the Tracer inside a Google Benchmark loop, as
+// `raybench bench` runs it. Prints the median rays/s of each and the ratios.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "accelerator.h"
+#include "context.h"
+#include "core/fp_mode.h"
+#include "generators/generator.h"
+#include "rays/ray_kinds.h"
+#include "trace.h"
+
+using namespace raybench;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+/// Captures the real time per iteration of the one registered benchmark.
+class Capture : public benchmark::BenchmarkReporter {
+public:
+    double seconds_per_iteration = 0;
+    bool ReportContext(const Context&) override { return true; }
+    void ReportRuns(const std::vector<Run>& runs) override {
+        for (const Run& r : runs)
+            if (r.run_type == Run::RT_Iteration) seconds_per_iteration = r.real_accumulated_time / double(r.iterations);
+    }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::string spec = argc > 1 ? argv[1] : "bvh:split=sah-binned";
+    const std::size_t tris = argc > 2 ? std::stoul(argv[2]) : 100000;
+    const std::size_t count = argc > 3 ? std::stoul(argv[3]) : 100000;
+    const int rounds = argc > 4 ? std::stoi(argv[4]) : 9;
+
+    const Mesh mesh = generate("sphere", tris, 1, {{"bumps", "0.05"}});
+    const std::vector<Ray> rays = generate_rays("random", mesh, count, 1);
+    const auto accel = make_accelerator(spec, mesh);
+    std::vector<Hit> hits(rays.size());
+    Tracer tracer(1);
+    TraceResult result;
+
+    int one_arg = 1;
+    char name[] = "raybench_overhead";
+    char* args[] = {name, nullptr};
+    benchmark::Initialize(&one_arg, args);
+    benchmark::RegisterBenchmark("harness", [&](benchmark::State& st) {
+        for (auto _ : st) tracer.trace(*accel, rays, Query::closest, result);
+    })->Unit(benchmark::kMillisecond)->Iterations(3);
+
+    std::vector<double> bare, harness, google;
+    for (int r = 0; r < rounds; ++r) {
+        {
+            const ScopedFlushDenormals ftz;  // the same floating-point mode as the Tracer
+            const auto t0 = Clock::now();
+            accel->intersect(rays, hits);
+            bare.push_back(double(rays.size()) / std::chrono::duration<double>(Clock::now() - t0).count());
+        }
+        tracer.trace(*accel, rays, Query::closest, result);
+        harness.push_back(double(rays.size()) / result.seconds);
+        Capture capture;
+        benchmark::RunSpecifiedBenchmarks(&capture);
+        google.push_back(double(rays.size()) / capture.seconds_per_iteration);
+    }
+    const double b = median(bare), h = median(harness), g = median(google);
+    std::printf("CPU: %s\nspec: %s, %zu triangles, %zu random rays, %d rounds, 1 thread\n", cpu_model().c_str(),
+                accel->spec().c_str(), mesh.size(), rays.size(), rounds);
+    std::printf("%-28s %12s %10s\n", "timing path", "Mrays/s", "vs bare");
+    std::printf("%-28s %12.3f %9.1f%%\n", "bare intersect() loop", b / 1e6, 100.0);
+    std::printf("%-28s %12.3f %9.1f%%\n", "Tracer (raybench trace)", h / 1e6, 100.0 * h / b);
+    std::printf("%-28s %12.3f %9.1f%%\n", "Google Benchmark + Tracer", g / 1e6, 100.0 * g / b);
+    benchmark::Shutdown();
+    return 0;
+}
