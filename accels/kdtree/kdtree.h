@@ -115,7 +115,9 @@ private:
     /// calls `leaf(range)` on each until it returns true. A cell whose entry
     /// distance lies beyond `tlimit` (the closest hit so far) is skipped:
     /// nothing in it can be closer. Equal distances are still visited, so the
-    /// lower-index tie rule sees every candidate.
+    /// lower-index tie rule sees every candidate. Skipped, not a stop: a ray
+    /// lying in a split plane pushes a cell entered where the current one is,
+    /// so the stack is not sorted by entry distance.
     template <class Count, class Leaf>
     void traverse(const Ray& ray, const float& tlimit, Count& count, Leaf&& leaf) const {
         const BoxRay box_ray(ray);
