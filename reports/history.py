@@ -223,8 +223,9 @@ def history_page(db, folder: Path) -> str:
             body.append(f"<p class=\"note\">{e(str(db))} holds no runs yet (python3 -m reports history add).</p>")
         for i, machine in enumerate(machines):
             cpu, = conn.execute("SELECT cpu_model FROM runs WHERE machine_fingerprint = ? LIMIT 1", (machine,)).fetchone()
-            runs = conn.execute("SELECT id, date, git_commit, sweep_sha256, file_name FROM runs "
-                                "WHERE machine_fingerprint = ? ORDER BY date DESC, id DESC", (machine,)).fetchall()
+            runs = conn.execute("SELECT id, date, substr(git_commit, 1, 12), substr(sweep_sha256, 1, 12), file_name "
+                                "FROM runs WHERE machine_fingerprint = ? ORDER BY date DESC, id DESC",
+                                (machine,)).fetchall()
             series = machine_series(conn, machine)
             body.append(f"<h2>Machine {e(machine)} ({e(str(cpu))}), {len(runs)} run(s)</h2>")
             if series:
@@ -234,7 +235,7 @@ def history_page(db, folder: Path) -> str:
                 body.append("<p class=\"caption\">Median rays per second per run; X marks a run slower than its "
                             "5 earlier runs (median change over 5%, Mann-Whitney p &lt; 0.05).</p>"
                             f"<img src=\"history-{i}.png\" alt=\"history of machine {e(machine)}\">")
-            body.append(sortable_table([("run", True), ("date", False), ("commit", False), ("sweep SHA-256", False),
+            body.append(sortable_table([("run", True), ("date", False), ("commit", False), ("sweep SHA-256 (start)", False),
                                         ("file", False)], runs, f"runs-{i}"))
     finally:
         conn.close()
