@@ -2,6 +2,7 @@
 add_library(raybench_harness STATIC
   trace.cpp
   accuracy.cpp
+  advise.cpp
   context.cpp
   bench/sweep.cpp
   bench/run.cpp
@@ -26,6 +27,7 @@ add_executable(raybench
   cli/rays.cpp
   cli/trace.cpp
   cli/bench.cpp
+  cli/advise.cpp
 )
 target_link_libraries(raybench PRIVATE raybench_harness CLI11::CLI11)
 

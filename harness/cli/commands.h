@@ -11,5 +11,6 @@ void add_rays(CLI::App& app);
 void add_trace(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_merge(CLI::App& app);
+void add_advise(CLI::App& app);
 
 }  // namespace raybench::cli

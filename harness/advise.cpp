@@ -1,0 +1,155 @@
+#include "advise.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "bench/json_text.h"
+#include "spec.h"
+
+namespace raybench {
+namespace {
+
+/// A benchmark name is scene/tris/rays/spec/query/threads; the spec may hold
+/// no '/' (specs use ':' ',' '='), so splitting on '/' is exact.
+struct BenchName {
+    std::string scene, rays, spec, query;
+    std::size_t tris = 0;
+    int threads = 0;
+};
+
+std::optional<BenchName> parse_name(const std::string& name) {
+    std::vector<std::string> parts;
+    std::stringstream in(name);
+    for (std::string part; std::getline(in, part, '/');) parts.push_back(part);
+    if (parts.size() != 6) return std::nullopt;
+    try {
+        return BenchName{parts[0], parts[2], parts[3], parts[4], std::stoul(parts[1]), std::stoi(parts[5])};
+    } catch (const std::exception&) {
+        return std::nullopt;
+    }
+}
+
+std::string seconds(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g s", s);
+    return buf;
+}
+
+std::string number(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    return buf;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+Advice advise(const AdviceRequest& req) {
+    std::ifstream in(req.results);
+    if (!in) throw std::runtime_error(req.results + ": cannot open");
+    std::stringstream text;
+    text << in.rdbuf();
+    nlohmann::json results;
+    try {
+        results = nlohmann::json::parse(non_finite_to_null(text.str()));
+    } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(req.results + ": " + e.what());
+    }
+    if (!results.contains("benchmarks") || !results["benchmarks"].is_array())
+        throw std::runtime_error(req.results + ": not a raybench result file (no benchmarks)");
+
+    const std::string query = req.query == Query::closest ? "closest" : "any";
+    // Repetitions of one configuration, gathered by name.
+    std::map<std::string, std::vector<const nlohmann::json*>> runs;
+    std::set<std::size_t> sizes;
+    bool scene_seen = false;
+    for (const auto& b : results["benchmarks"]) {
+        if (b.value("run_type", "") != "iteration" || b.value("error_occurred", false)) continue;
+        const auto name = parse_name(b.value("run_name", b.value("name", "")));
+        if (!name || name->scene != req.scene) continue;
+        scene_seen = true;
+        if (name->query != query || name->threads != req.threads) continue;
+        sizes.insert(name->tris);
+        if (req.tris && name->tris != *req.tris) continue;
+        runs[b.value("run_name", b.value("name", ""))].push_back(&b);
+    }
+    if (!scene_seen) throw std::runtime_error(req.results + ": no results for scene '" + req.scene + "'");
+    auto list = [](const std::set<std::size_t>& s) {
+        std::string out;
+        for (std::size_t x : s) out += (out.empty() ? "" : ", ") + std::to_string(x);
+        return out;
+    };
+    if (sizes.empty())
+        throw std::runtime_error(req.results + ": scene '" + req.scene + "' has no " + query + " results with " +
+                                 std::to_string(req.threads) + " thread(s)");
+    if (!req.tris && sizes.size() > 1)
+        throw std::runtime_error("scene '" + req.scene + "' was measured at " + list(sizes) +
+                                 " triangles; say which with --tris");
+    if (runs.empty())
+        throw std::runtime_error("scene '" + req.scene + "' has no results at " + std::to_string(*req.tris) +
+                                 " triangles (measured: " + list(sizes) + ")");
+
+    Advice advice;
+    std::set<std::string> families;
+    for (const auto& [name, reps] : runs) {
+        Candidate c;
+        c.name = name;
+        c.spec = reps.front()->value("label", parse_name(name)->spec);
+        std::vector<double> rates, builds;
+        for (const nlohmann::json* r : reps) {
+            rates.push_back(r->value("rays_per_second", 0.0));
+            builds.push_back(r->value("build_seconds", 0.0));
+        }
+        c.rays_per_second = median(rates);
+        c.build_seconds = median(builds);
+        const nlohmann::json& r = *reps.front();
+        const double wrong = r.value("misses", 0.0) + r.value("false_hits", 0.0) + r.value("wrong_prim", 0.0);
+        c.error = r.value("rays", 0.0) > 0 ? wrong / r.value("rays", 1.0) : 0.0;
+        c.cost_seconds = c.rays_per_second > 0 ? c.build_seconds + req.rays / c.rays_per_second : INFINITY;
+        families.insert(c.spec.substr(0, c.spec.find(':')));
+        advice.ranked.push_back(std::move(c));
+    }
+    for (const AcceleratorInfo& info : accelerator_registry())
+        if (!families.count(info.name)) advice.unmeasured.push_back(info.name);
+
+    // Accurate enough first, then by cost; the rest keep their reason.
+    std::stable_sort(advice.ranked.begin(), advice.ranked.end(), [&](const Candidate& a, const Candidate& b) {
+        const bool ok_a = a.error <= req.max_error, ok_b = b.error <= req.max_error;
+        return ok_a != ok_b ? ok_a : a.cost_seconds < b.cost_seconds;
+    });
+    const Candidate& best = advice.ranked.front();
+    if (best.error > req.max_error)
+        throw std::runtime_error("nothing measured for scene '" + req.scene + "' meets --max-error " +
+                                 number(req.max_error) + ": the most accurate, " + best.spec + ", errs on " +
+                                 number(std::min_element(advice.ranked.begin(), advice.ranked.end(),
+                                                         [](const Candidate& a, const Candidate& b) {
+                                                             return a.error < b.error;
+                                                         })->error) +
+                                 " of its rays");
+    for (std::size_t i = 0; i < advice.ranked.size(); ++i) {
+        Candidate& c = advice.ranked[i];
+        if (c.error > req.max_error)
+            c.verdict = "too inaccurate: errs on " + number(c.error) + " of rays > " + number(req.max_error);
+        else if (i == 0)
+            c.verdict = "chosen";
+        else if (i == 1)
+            c.verdict = "runner-up: " + seconds(c.cost_seconds - best.cost_seconds) + " slower";
+        else
+            c.verdict = "too slow: " + seconds(c.cost_seconds) + " against " + seconds(best.cost_seconds);
+    }
+    return advice;
+}
+
+}  // namespace raybench

@@ -1,0 +1,42 @@
+#pragma once
+// `raybench advise`: from measured results only, the cheapest configuration
+// for a scene that is accurate enough (DESIGN.md, question 3).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "accelerator.h"
+
+namespace raybench {
+
+struct AdviceRequest {
+    std::string results;  ///< a `raybench bench` result file
+    std::string scene;
+    std::optional<std::size_t> tris;  ///< required when the scene was measured at several sizes
+    double rays = 1e6;                ///< how many rays the user will trace with one build
+    Query query = Query::closest;
+    double max_error = 0;  ///< largest acceptable fraction of wrong answers
+    int threads = 1;
+};
+
+/// One measured configuration and what it would cost the user.
+struct Candidate {
+    std::string name;  ///< the benchmark's name
+    std::string spec;  ///< canonical spec (the benchmark's label)
+    double build_seconds = 0;
+    double rays_per_second = 0;  ///< median over repetitions
+    double error = 0;            ///< (misses + false hits + wrong primitive) / rays
+    double cost_seconds = 0;     ///< build + rays / rays_per_second
+    std::string verdict;         ///< why it lost, or "chosen" / "runner-up"
+};
+
+struct Advice {
+    std::vector<Candidate> ranked;         ///< chosen first, then runner-up, then the rest by cost
+    std::vector<std::string> unmeasured;   ///< structure families with no result for this scene
+};
+
+/// Throws std::runtime_error when the file is unusable, the scene, size,
+/// query or thread count has no results, or nothing meets max_error.
+Advice advise(const AdviceRequest& request);
+
+}  // namespace raybench
