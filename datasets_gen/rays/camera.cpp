@@ -14,7 +14,8 @@ namespace {
 const Vec3d view_direction = normalize(Vec3d{1.0, 0.8, 0.6});
 constexpr double distance_in_radii = 3.0;
 
-std::vector<Ray> make_camera(const Mesh& mesh, std::size_t count, std::uint64_t /*the view is fixed*/) {
+std::vector<Ray> make_camera(const Mesh& mesh, std::size_t count, std::uint64_t /*the view is fixed*/,
+                             const RayKindParams&) {
     const Vec3d centre(mesh.bounds().center());
     const double radius = 0.5 * length(nonflat_extent(mesh.bounds()));
     const Vec3d eye = centre + view_direction * (distance_in_radii * radius);

@@ -6,7 +6,7 @@
 namespace raybench {
 namespace {
 
-std::vector<Ray> make_inside(const Mesh& mesh, std::size_t count, std::uint64_t seed) {
+std::vector<Ray> make_inside(const Mesh& mesh, std::size_t count, std::uint64_t seed, const RayKindParams&) {
     const Vec3d centre(mesh.bounds().center());
     Random random(seed);
     std::vector<Ray> rays;

@@ -7,5 +7,10 @@ namespace raybench {
 RayKindInfo random_rays();
 RayKindInfo camera_rays();
 RayKindInfo inside_rays();
+RayKindInfo diffuse_rays();
+RayKindInfo shadow_rays();
+RayKindInfo edges_rays();
+RayKindInfo grazing_rays();
+RayKindInfo axis_rays();
 
 }  // namespace raybench

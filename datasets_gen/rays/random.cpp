@@ -6,7 +6,7 @@
 namespace raybench {
 namespace {
 
-std::vector<Ray> make_random(const Mesh& mesh, std::size_t count, std::uint64_t seed) {
+std::vector<Ray> make_random(const Mesh& mesh, std::size_t count, std::uint64_t seed, const RayKindParams&) {
     const Vec3d extent = nonflat_extent(mesh.bounds()) * 1.5;
     const Vec3d lo = Vec3d(mesh.bounds().center()) - extent * 0.5;
     Random random(seed);

@@ -1,5 +1,5 @@
 #pragma once
-// Ray generators: `raybench rays KIND --mesh M --count N --seed S`.
+// Ray generators: `raybench rays KIND --mesh M --count N --seed S --set k=v`.
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -16,16 +16,34 @@ struct RayKindError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// One `--set key=value` a ray kind accepts: a value from a fixed list.
+struct RayKindParam {
+    std::string key;
+    std::string default_value;
+    std::string help;
+    std::vector<std::string> values;
+};
+
+/// Every parameter of a kind, its default filled in where it was not given.
+using RayKindParams = std::map<std::string, std::string>;
+
 struct RayKindInfo {
     std::string name;
     std::string help;
-    std::function<std::vector<Ray>(const Mesh&, std::size_t count, std::uint64_t seed)> make;
+    std::function<std::vector<Ray>(const Mesh&, std::size_t count, std::uint64_t seed, const RayKindParams&)> make;
+    std::vector<RayKindParam> params = {};
 };
 
 const std::vector<RayKindInfo>& ray_kind_registry();
 
 /// Throws RayKindError for an unknown kind (listing the known ones), a zero
-/// count, or a mesh the kind cannot serve (an empty mesh).
+/// count, a mesh the kind cannot serve (an empty mesh), an unknown key in
+/// `params` (listing the valid ones) or a value the key does not allow.
+/// Deterministic: the same arguments give the same rays on every machine.
+std::vector<Ray> generate_rays(const std::string& kind, const Mesh& mesh, std::size_t count, std::uint64_t seed,
+                               const std::map<std::string, std::string>& params);
+
+/// The same with every parameter at its default.
 std::vector<Ray> generate_rays(const std::string& kind, const Mesh& mesh, std::size_t count, std::uint64_t seed);
 
 }  // namespace raybench

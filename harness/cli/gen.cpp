@@ -1,8 +1,8 @@
 // `raybench gen GENERATOR [--tris N] [--seed S] [--set key=value ...] --out MESH`
 #include <iostream>
-#include <map>
 #include <memory>
 
+#include "assignments.h"
 #include "commands.h"
 #include "generators/generator.h"
 #include "mesh_io.h"
@@ -17,17 +17,6 @@ struct GenOptions {
     std::vector<std::string> set;
     std::string out;
 };
-
-std::map<std::string, std::string> parse_assignments(const std::vector<std::string>& items) {
-    std::map<std::string, std::string> out;
-    for (const std::string& item : items) {
-        const std::size_t eq = item.find('=');
-        if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set '" + item + "': expected key=value");
-        if (!out.emplace(item.substr(0, eq), item.substr(eq + 1)).second)
-            throw std::invalid_argument("--set '" + item + "': key given twice");
-    }
-    return out;
-}
 
 void run(const GenOptions& o) {
     const Mesh mesh = generate(o.generator, o.tris, o.seed, parse_assignments(o.set));

@@ -27,8 +27,16 @@ void print_list() {
             std::cout << "      " << p.key << " in [" << p.min << ", " << p.max << "]  (default " << p.default_value
                       << ")  " << p.help << "\n";
     }
-    std::cout << "\nRay kinds (raybench rays KIND):\n";
-    for (const RayKindInfo& k : ray_kind_registry()) std::cout << "  " << k.name << "  - " << k.help << "\n";
+    std::cout << "\nRay kinds (raybench rays KIND --set key=value):\n";
+    for (const RayKindInfo& k : ray_kind_registry()) {
+        std::cout << "  " << k.name << "  - " << k.help << "\n";
+        for (const RayKindParam& p : k.params) {
+            std::string values;
+            for (const std::string& v : p.values) values += (values.empty() ? "" : "|") + v;
+            std::cout << "      " << p.key << "=" << values << "  (default " << p.default_value << ")  " << p.help
+                      << "\n";
+        }
+    }
 }
 
 }  // namespace

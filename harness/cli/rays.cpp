@@ -1,7 +1,8 @@
-// `raybench rays KIND --mesh MESH [--count N] [--seed S] --out RAYS`
+// `raybench rays KIND --mesh MESH [--count N] [--seed S] [--set key=value ...] --out RAYS`
 #include <iostream>
 #include <memory>
 
+#include "assignments.h"
 #include "commands.h"
 #include "mesh_io.h"
 #include "rays/ray_io.h"
@@ -14,11 +15,12 @@ struct RaysOptions {
     std::string kind, mesh, out;
     std::size_t count = 100000;
     std::uint64_t seed = 1;
+    std::vector<std::string> set;
 };
 
 void run(const RaysOptions& o) {
     const Mesh mesh = read_mesh(o.mesh);
-    const std::vector<Ray> rays = generate_rays(o.kind, mesh, o.count, o.seed);
+    const std::vector<Ray> rays = generate_rays(o.kind, mesh, o.count, o.seed, parse_assignments(o.set));
     write_rays(rays, o.out);
     std::cerr << o.kind << ": " << rays.size() << " rays -> " << o.out << "\n";
 }
@@ -32,6 +34,7 @@ void add_rays(CLI::App& app) {
     cmd->add_option("--mesh", o->mesh, "mesh the rays are aimed at")->required();
     cmd->add_option("--count", o->count, "number of rays")->capture_default_str();
     cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+    cmd->add_option("--set", o->set, "ray-kind parameter key=value (repeatable)");
     cmd->add_option("--out", o->out, "output rays (.csv)")->required();
     cmd->callback([o] { run(*o); });
 }
