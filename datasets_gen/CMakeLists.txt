@@ -1,5 +1,6 @@
 add_library(datasets_gen STATIC
   mesh_io.cpp
+  simplify.cpp
   scene_cache.cpp
   rays/ray_io.cpp
   generators/registry.cpp
@@ -33,4 +34,4 @@ add_library(datasets_gen STATIC
   rays/axis.cpp
 )
 target_include_directories(datasets_gen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(datasets_gen PUBLIC accels PRIVATE OpenMeshCore)
+target_link_libraries(datasets_gen PUBLIC accels PRIVATE OpenMeshCore OpenMeshTools)

@@ -28,6 +28,7 @@ add_executable(raybench
   cli/trace.cpp
   cli/bench.cpp
   cli/advise.cpp
+  cli/simplify.cpp
 )
 target_link_libraries(raybench PRIVATE raybench_harness CLI11::CLI11)
 

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     raybench::cli::add_bench(app);
     raybench::cli::add_merge(app);
     raybench::cli::add_advise(app);
+    raybench::cli::add_simplify(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

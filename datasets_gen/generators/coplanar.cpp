@@ -23,6 +23,7 @@ Shape make_coplanar(const GeneratorRequest& request) {
     s.vertices.reserve(3 * request.tris);
     s.triangles.reserve(request.tris);
     std::array<Vec3d, 3> base;
+    double radius = 0;
     for (std::size_t t = 0; t < request.tris; ++t) {
         const std::size_t copy = t % copies;
         if (copy == 0) {
@@ -30,7 +31,8 @@ Shape make_coplanar(const GeneratorRequest& request) {
             // from degenerate, so only the overlap is under test.
             const Vec3d centre{random.uniform(-centre_extent, centre_extent),
                                random.uniform(-centre_extent, centre_extent), 0};
-            const double radius = base_radius * random.uniform(0.5, 1.0), turn = random.uniform(0, 2 * std::numbers::pi);
+            radius = base_radius * random.uniform(0.5, 1.0);
+            const double turn = random.uniform(0, 2 * std::numbers::pi);
             for (int k = 0; k < 3; ++k) {
                 const double phi = turn + 2 * std::numbers::pi * k / 3;
                 base[k] = centre + Vec3d{std::cos(phi), std::sin(phi), 0} * radius;
@@ -38,7 +40,7 @@ Shape make_coplanar(const GeneratorRequest& request) {
         }
         Vec3d move{};
         if (copy >= 2) {
-            const double r = shift * base_radius * std::sqrt(random.uniform()), phi = random.uniform(0, 2 * std::numbers::pi);
+            const double r = shift * radius * std::sqrt(random.uniform()), phi = random.uniform(0, 2 * std::numbers::pi);
             move = Vec3d{std::cos(phi), std::sin(phi), 0} * r;
         }
         const auto first = std::uint32_t(s.vertices.size());
@@ -55,7 +57,7 @@ ShapeGenerator coplanar_generator() {
             "overlapping triangles in z = 0: groups of copies, the first two identical, the rest shifted in-plane",
             false,
             {{"copies", 4, 1, 64, "triangles per group (rounded down)"},
-             {"shift", 0.5, 0.0, 2.0, "largest in-plane shift of a copy, relative to the base triangle's size"}},
+             {"shift", 0.5, 0.0, 2.0, "largest in-plane shift of a copy, relative to its base's circumradius (0.5: the inradius)"}},
             make_coplanar};
 }
 

@@ -12,5 +12,6 @@ void add_trace(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_merge(CLI::App& app);
 void add_advise(CLI::App& app);
+void add_simplify(CLI::App& app);
 
 }  // namespace raybench::cli
