@@ -12,28 +12,26 @@ BuiltTree build_bvh(BvhSplit split, std::vector<PrimRef> refs, const BuildParams
     return build_binned_sah_bvh(std::move(refs), params);
 }
 
-double sah_cost(std::span<const BvhNode> nodes) {
-    if (nodes.empty() || !(nodes[0].bounds.half_area() > 0)) return 0;
+TreeMeasures measure(std::span<const BvhNode> nodes) {
+    TreeMeasures m;
+    if (nodes.empty()) return m;
     const double root_area = nodes[0].bounds.half_area();
-    double cost = 0;
-    for (const BvhNode& n : nodes) {
-        const double relative_area = double(n.bounds.half_area()) / root_area;
-        cost += relative_area * (n.is_leaf() ? sah_intersection_cost * double(n.count) : sah_traversal_cost);
-    }
-    return cost;
-}
-
-std::size_t max_depth(std::span<const BvhNode> nodes) {
-    if (nodes.empty()) return 0;
-    // Depth first: walking the array in order, a right child is reached after
-    // its parent, so a per-node depth fills in one pass.
-    std::vector<std::size_t> depth(nodes.size(), 0);
-    std::size_t deepest = 0;
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-        deepest = std::max(deepest, depth[i]);
-        if (!nodes[i].is_leaf()) depth[i + 1] = depth[nodes[i].index] = depth[i] + 1;
-    }
-    return deepest;
+    const auto walk = [&](auto& self, std::uint32_t i, std::size_t depth) -> void {
+        const BvhNode& n = nodes[i];
+        ++m.nodes;
+        m.max_depth = std::max(m.max_depth, depth);
+        const double relative_area = root_area > 0 ? double(n.bounds.half_area()) / root_area : 0.0;
+        if (n.is_leaf()) {
+            ++m.leaves;
+            m.sah_cost += relative_area * sah_intersection_cost * double(n.count);
+            return;
+        }
+        m.sah_cost += relative_area * sah_traversal_cost;
+        self(self, n.index, depth + 1);
+        self(self, n.index + 1, depth + 1);
+    };
+    walk(walk, 0, 0);
+    return m;
 }
 
 }  // namespace raybench

@@ -3,9 +3,13 @@
 // and the order in which the leaves list the triangles. They know nothing of
 // triangles or kernels, only of boxes.
 //
-// Layout: depth first, the left child right after its parent, the parent
-// storing the index of its right child; a leaf covers the contiguous run
-// `order[index, index + count)`.
+// Layout: node 0 is the root; the two children of an inner node are adjacent
+// (a pair), the parent storing the index of the first. Pairs are emitted in
+// depth-first order (a node's pair, then its first child's subtree, then its
+// second's), as in madmann91's bvh v2 and tinybvh, and start at even indices:
+// slot 1 is left unused (an empty box, never referenced) so that every pair
+// fills one 64-byte line of a 64-byte aligned array. A leaf covers the
+// contiguous run `order[index, index + count)`.
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -54,12 +58,15 @@ BuiltTree build_sweep_sah_bvh(std::vector<PrimRef> refs, const BuildParams& para
 
 BuiltTree build_bvh(BvhSplit split, std::vector<PrimRef> refs, const BuildParams& params);
 
-/// The SAH cost of a tree normalised by the root's area (Aila, Karras & Laine
-/// 2013): sum over inner nodes of A(n)/A(root) * C_trav plus sum over leaves of
-/// A(n)/A(root) * count * C_isect. 0 for an empty tree.
-double sah_cost(std::span<const BvhNode> nodes);
-
-/// Deepest leaf (the root has depth 0).
-std::size_t max_depth(std::span<const BvhNode> nodes);
+/// The measures of a tree, gathered by one walk from the root (so the unused
+/// slot is never counted).
+struct TreeMeasures {
+    std::size_t nodes = 0, leaves = 0, max_depth = 0;  ///< the root has depth 0
+    /// Normalised by the root's area (Aila, Karras & Laine 2013): sum over
+    /// inner nodes of A(n)/A(root) * C_trav plus sum over leaves of
+    /// A(n)/A(root) * count * C_isect. 0 for an empty tree.
+    double sah_cost = 0;
+};
+TreeMeasures measure(std::span<const BvhNode> nodes);
 
 }  // namespace raybench

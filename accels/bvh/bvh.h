@@ -44,12 +44,13 @@ public:
         BuildStats s;
         s.memory_bytes = nodes_.size() * sizeof(BvhNode);
         s.geometry_bytes = triangles_.bytes();
-        s.nodes = nodes_.size();
-        for (const BvhNode& n : nodes_) s.leaves += n.is_leaf();
-        s.max_depth = max_depth(nodes_);
+        const TreeMeasures m = measure(nodes_);
+        s.nodes = m.nodes;
+        s.leaves = m.leaves;
+        s.max_depth = m.max_depth;
         s.triangle_references = triangles_.size();
         s.degenerate_triangles = degenerate_;
-        s.sah_cost = sah_cost(nodes_);
+        s.sah_cost = m.sah_cost;
         return s;
     }
 
@@ -81,10 +82,11 @@ private:
             count.node();
             if (!node.is_leaf()) {
                 // Both children's slabs first, then the order.
-                std::uint32_t near = current + 1, far = node.index;
+                // Both children lie in one cache line (node.h).
+                std::uint32_t near = node.index, far = node.index + 1;
                 // The tree is latency bound: start fetching the children's
-                // right children (the left ones are adjacent) or their
-                // triangles while the boxes are tested.
+                // children (one line per pair) or their triangles while the
+                // boxes are tested.
                 for (const std::uint32_t child : {near, far}) {
                     const BvhNode& c = nodes_[child];
                     c.is_leaf() ? triangles_.prefetch(c.index, c.count) : __builtin_prefetch(&nodes_[c.index]);

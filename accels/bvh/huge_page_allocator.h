@@ -16,6 +16,9 @@ template <class T>
 struct HugePageAllocator {
     using value_type = T;
     static constexpr std::size_t huge_page = std::size_t(2) << 20;
+    /// Small arrays are still line aligned: a BVH's sibling pairs and wide
+    /// nodes must not straddle cache lines.
+    static constexpr std::align_val_t cache_line{64};
 
     HugePageAllocator() = default;
     template <class U>
@@ -23,7 +26,7 @@ struct HugePageAllocator {
 
     T* allocate(std::size_t n) {
         const std::size_t bytes = n * sizeof(T);
-        if (bytes < huge_page) return std::allocator<T>().allocate(n);
+        if (bytes < huge_page) return static_cast<T*>(::operator new(bytes, cache_line));
         const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
         void* p = std::aligned_alloc(huge_page, rounded);
         if (!p) throw std::bad_alloc();
@@ -31,7 +34,7 @@ struct HugePageAllocator {
         return static_cast<T*>(p);
     }
     void deallocate(T* p, std::size_t n) {
-        if (n * sizeof(T) < huge_page) return std::allocator<T>().deallocate(p, n);
+        if (n * sizeof(T) < huge_page) return ::operator delete(p, cache_line);
         std::free(p);
     }
     template <class U>

@@ -1,6 +1,7 @@
 #pragma once
-// The binary BVH node: 32 bytes, so one 64-byte cache line holds a sibling
-// pair (the left child always follows its parent, see builder.h).
+// The binary BVH node: 32 bytes. The two children of a node are stored next
+// to each other, the pair starting at an even index, so one aligned 64-byte
+// cache line holds both boxes a traversal step tests (see builder.h).
 #include <cstdint>
 
 #include "core/aabb.h"
@@ -9,7 +10,7 @@ namespace raybench {
 
 struct alignas(32) BvhNode {
     AABB bounds;
-    /// Inner node: index of the right child (the left child is this node + 1).
+    /// Inner node: index of its first child (the second is index + 1).
     /// Leaf: index of its first triangle in the structure's leaf order.
     std::uint32_t index = 0;
     /// Number of triangles of a leaf; 0 marks an inner node.

@@ -8,6 +8,8 @@
 // NaN: where an origin lies exactly on a slab plane and the direction is +-0
 // along that axis, (plane - org) * inv_dir is 0 * inf = NaN; as in aabb.h, a
 // NaN never tightens the interval, so the ray counts as inside the slab.
+#include <immintrin.h>
+
 #include <cstdint>
 
 #include "core/aabb.h"
@@ -64,6 +66,19 @@ template <bool Robust, int W>
     }
     tnear = t0;
     return t0 <= t1;
+}
+
+/// The lanes of a W-wide comparison result as a bit mask (bit i = lane i),
+/// so a traversal visits only the lanes that passed, with one bit scan each.
+template <int W, class Mask>
+[[gnu::always_inline]] inline unsigned lane_mask(Mask m) {
+#ifdef __AVX__
+    if constexpr (W == 8) return unsigned(_mm256_movemask_ps(__m256(m)));
+#endif
+    if constexpr (W == 4) return unsigned(_mm_movemask_ps(__m128(m)));
+    unsigned bits = 0;
+    for (int lane = 0; lane < W; ++lane) bits |= unsigned(m[lane] != 0) << lane;
+    return bits;
 }
 
 }  // namespace raybench

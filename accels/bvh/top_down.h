@@ -1,6 +1,7 @@
 #pragma once
-// The top-down recursion every BVH builder shares: it emits nodes depth
-// first, decides leaves, and asks a Splitter only where to cut a node.
+// The top-down recursion every BVH builder shares: it emits sibling pairs
+// depth first (the layout of builder.h), decides leaves, and asks a Splitter
+// only where to cut a node.
 //
 // A Splitter, over the PrimRef array the builder partitions, provides
 //   std::optional<std::uint32_t> split(begin, end, const NodeBounds&, bool may_stop);
@@ -57,8 +58,9 @@ public:
     BuiltTree run() {
         BuiltTree tree;
         if (refs_.empty()) return tree;
-        nodes_.reserve(2 * refs_.size() - 1);
-        build(0, std::uint32_t(refs_.size()), 0);
+        nodes_.reserve(2 * refs_.size());
+        nodes_.emplace_back();
+        build(0, 0, std::uint32_t(refs_.size()), 0);
         tree.nodes = std::vector<BvhNode>(nodes_.begin(), nodes_.end());  // exact size, not the reserve
         tree.order.reserve(refs_.size());
         for (const PrimRef& r : refs_) tree.order.push_back(r.id);
@@ -66,9 +68,8 @@ public:
     }
 
 private:
-    void build(std::uint32_t begin, std::uint32_t end, int depth) {
-        const std::size_t index = nodes_.size();
-        nodes_.emplace_back();
+    /// Fills node `index` (already allocated) with refs[begin, end).
+    void build(std::uint32_t index, std::uint32_t begin, std::uint32_t end, int depth) {
         const NodeBounds b = bounds_of(std::span<const PrimRef>(refs_).subspan(begin, end - begin));
         nodes_[index].bounds = b.bounds;
 
@@ -84,9 +85,12 @@ private:
             nodes_[index].count = count;
             return;
         }
-        build(begin, *cut, depth + 1);
-        nodes_[index].index = std::uint32_t(nodes_.size());
-        build(*cut, end, depth + 1);
+        if (nodes_.size() % 2 != 0) nodes_.emplace_back();  // only after the root: the unused slot 1
+        const std::uint32_t first = std::uint32_t(nodes_.size());
+        nodes_.resize(first + 2);
+        nodes_[index].index = first;
+        build(first, begin, *cut, depth + 1);
+        build(first + 1, *cut, end, depth + 1);
     }
 
     std::vector<PrimRef>& refs_;

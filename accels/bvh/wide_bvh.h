@@ -5,6 +5,7 @@
 // Fewer, larger nodes mean fewer dependent cache misses per ray, which is
 // what bounds a large scene.
 #include <algorithm>
+#include <bit>
 #include <span>
 
 #include "bvh/builder.h"
@@ -28,7 +29,7 @@ struct alignas(64) WideNode {
 template <int W>
 std::size_t open_children(std::span<const BvhNode> binary, std::uint32_t n, std::uint32_t (&out)[W]) {
     std::size_t size = 2;
-    out[0] = n + 1, out[1] = binary[n].index;
+    out[0] = binary[n].index, out[1] = binary[n].index + 1;
     while (size < W) {
         std::size_t widest = W;
         float widest_area = -1;
@@ -37,8 +38,8 @@ std::size_t open_children(std::span<const BvhNode> binary, std::uint32_t n, std:
                 widest = i, widest_area = binary[out[i]].bounds.half_area();
         if (widest == W) break;
         const std::uint32_t opened = out[widest];
-        out[widest] = opened + 1;
-        out[size++] = binary[opened].index;
+        out[widest] = binary[opened].index;
+        out[size++] = binary[opened].index + 1;
     }
     return size;
 }
@@ -90,7 +91,7 @@ public:
         BuiltTree tree = build_bvh(bvh_split(spec), prim_refs(mesh), bvh_build_params(spec));
         const std::vector<WideNode<W>> wide = collapse<W>(tree.nodes);
         nodes_.assign(wide.begin(), wide.end());
-        binary_sah_cost_ = sah_cost(tree.nodes);
+        binary_sah_cost_ = measure(tree.nodes).sah_cost;
         triangles_ = LeafTriangles(mesh, tree.order);
     }
 
@@ -133,6 +134,10 @@ private:
         float tnear;
     };
 
+    /// Closest hit (the entered children are taken nearest first) or any hit
+    /// (in lane order, returning at the first hit). A child entered is either
+    /// taken next or pushed; leaves are tested straight from their parent's
+    /// lane, never visited as nodes.
     template <bool Robust, bool AnyHit, class Count>
     bool traverse(const Ray& ray, Hit& best, Count& count) const {
         if (nodes_.empty()) return false;
@@ -141,36 +146,44 @@ private:
         // Each wide node pushes at most W - 1 entries above the one it replaces.
         Pending stack[bvh_build::max_tree_depth * (W - 1) + 1];
         int size = 0;
-        stack[size++] = {0, 0, ray.tmin};
+        Pending current{0, 0, ray.tmin};  // the root is a wide node (collapse)
         bool found = false;
-        while (size > 0) {
-            const Pending item = stack[--size];
-            if (item.tnear > best.t) continue;
-            if (item.count != 0) {
-                const TriangleRange leaf = triangles_.range(item.child, item.count);
+        for (;;) {
+            if (current.count != 0) {
+                const TriangleRange leaf = triangles_.range(current.child, current.count);
                 if constexpr (AnyHit) {
                     if (any_in<Kernel>(kernel_ray, leaf, ray.tmin, ray.tmax, count)) return true;
                 } else {
                     found |= closest_in<Kernel>(kernel_ray, leaf, ray.tmin, best, count);
                 }
-                continue;
+            } else {
+                const WideNode<W>& node = nodes_[current.child];
+                count.node();
+                Lanes<W> tnear;
+                unsigned entered =
+                    lane_mask<W>(slab_test<Robust, W>(slab_ray, node.boxes, Lanes<W>{} + ray.tmin, Lanes<W>{} + best.t, tnear));
+                if (entered != 0) {
+                    // Only the entered lanes (usually 1 to 3) are sorted: pushed
+                    // by insertion with the nearest on top, which is taken next.
+                    const int first = size;
+                    for (; entered != 0; entered &= entered - 1) {
+                        const int lane = std::countr_zero(entered);
+                        prefetch(node.child[lane], node.count[lane]);
+                        const Pending p{node.child[lane], node.count[lane], tnear[lane]};
+                        int i = size++;
+                        if constexpr (!AnyHit)
+                            for (; i > first && stack[i - 1].tnear < p.tnear; --i) stack[i] = stack[i - 1];
+                        stack[i] = p;
+                    }
+                    current = stack[--size];
+                    continue;
+                }
             }
-            const WideNode<W>& node = nodes_[item.child];
-            count.node();
-            Lanes<W> tnear;
-            const auto hit = slab_test<Robust, W>(slab_ray, node.boxes, Lanes<W>{} + ray.tmin, Lanes<W>{} + best.t, tnear);
-            // Push the children entered, farthest first, so the nearest is on top.
-            const int first = size;
-            for (int lane = 0; lane < W; ++lane) {
-                if (!hit[lane]) continue;
-                prefetch(node.child[lane], node.count[lane]);
-                Pending p{node.child[lane], node.count[lane], tnear[lane]};
-                int i = size++;
-                for (; i > first && stack[i - 1].tnear < p.tnear; --i) stack[i] = stack[i - 1];
-                stack[i] = p;
-            }
+            do {
+                if (size == 0) return found;
+                current = stack[--size];
+            } while (current.tnear > best.t);
         }
-        return found;
     }
 
     /// The traversal is bound by memory latency: a child entered is fetched

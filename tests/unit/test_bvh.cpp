@@ -329,11 +329,11 @@ TEST_P(BvhStructure, TreeInvariants) {
     const auto prims = tree.triangles().prims();
     ASSERT_FALSE(nodes.empty());
 
-    // Depth first: a pre-order walk from the root meets the nodes as 0, 1, 2...
-    // and the leaves' triangle runs as consecutive pieces of [0, N).
-    std::size_t next_node = 0, next_prim = 0, leaves = 0, deepest = 0;
+    // Sibling pairs depth first: a pre-order walk from the root meets the
+    // pairs as (2, 3), (4, 5)... (slot 1 unused, so each pair fills one
+    // 64-byte line) and the leaves' triangle runs as consecutive pieces of [0, N).
+    std::size_t next_pair = 2, next_prim = 0, leaves = 0, inner = 0, deepest = 0;
     std::function<void(std::uint32_t, std::size_t)> walk = [&](std::uint32_t i, std::size_t depth) {
-        ASSERT_EQ(i, next_node++);
         ASSERT_LT(i, nodes.size());
         deepest = std::max(deepest, depth);
         const BvhNode& n = nodes[i];
@@ -346,14 +346,18 @@ TEST_P(BvhStructure, TreeInvariants) {
                 EXPECT_TRUE(contains(n.bounds, mesh.triangle(prims[n.index + k]).bounds())) << "leaf " << i;
             return;
         }
-        EXPECT_GT(n.index, i + 1);
-        EXPECT_TRUE(contains(n.bounds, nodes[i + 1].bounds)) << "node " << i;
+        ++inner;
+        ASSERT_EQ(n.index, next_pair);
+        next_pair += 2;
         EXPECT_TRUE(contains(n.bounds, nodes[n.index].bounds)) << "node " << i;
-        walk(i + 1, depth + 1);
+        EXPECT_TRUE(contains(n.bounds, nodes[n.index + 1].bounds)) << "node " << i;
         walk(n.index, depth + 1);
+        walk(n.index + 1, depth + 1);
     };
     walk(0, 0);
-    EXPECT_EQ(next_node, nodes.size());
+    EXPECT_EQ(next_pair, nodes.size());
+    EXPECT_TRUE(nodes[1].bounds.is_empty());
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(nodes.data()) % 64, 0u);
     EXPECT_EQ(next_prim, prims.size());
 
     // Every hittable triangle exactly once.
@@ -362,7 +366,7 @@ TEST_P(BvhStructure, TreeInvariants) {
     EXPECT_EQ(sorted, mesh.hittable_triangles());
 
     const BuildStats s = tree.stats();
-    EXPECT_EQ(s.nodes, nodes.size());
+    EXPECT_EQ(s.nodes, inner + leaves);
     EXPECT_EQ(s.leaves, leaves);
     EXPECT_EQ(s.max_depth, deepest);
     EXPECT_EQ(s.triangle_references, mesh.size() - mesh.degenerate_count());
