@@ -58,7 +58,7 @@ ShapeGenerator city_generator() {
     return {"city",
             "closed axis-aligned boxes (12 triangles each) of varied heights on a ground grid over [-1,1]^2, z up",
             false,
-            {{"height", 1.0, 1e-3, 1e3, "height of the tallest possible box"}},
+            {{"height", 0.25, 1e-3, 1e3, "height of the tallest possible box (lots are 2 / ceil(sqrt(boxes)) wide)"}},
             make_city};
 }
 
