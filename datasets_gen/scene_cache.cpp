@@ -3,6 +3,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string_view>
 #include <type_traits>
 
 #include "atomic_file.h"
@@ -10,11 +13,14 @@
 namespace raybench {
 namespace {
 
-constexpr char magic[8] = {'R', 'B', 'C', 'A', 'C', 'H', 'E', '1'};
+// An entry is the magic, the body (the description and the arrays, each
+// length-prefixed) and the FNV-1a hash of the body, so that a damaged body
+// (a flipped byte, a cut or extended file) reads as a miss, never as data.
+constexpr char magic[8] = {'R', 'B', 'C', 'A', 'C', 'H', 'E', '2'};
 
 /// FNV-1a, 64 bits: stable across machines and standard libraries (unlike
-/// std::hash), which is all a file name needs.
-std::uint64_t fnv1a(const std::string& s) {
+/// std::hash), which is all a file name and a damage check need.
+std::uint64_t fnv1a(std::string_view s) {
     std::uint64_t h = 0xcbf29ce484222325ull;
     for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
     return h;
@@ -58,21 +64,31 @@ std::filesystem::path SceneCache::entry_path(const std::string& description) con
 
 template <class... Arrays>
 bool SceneCache::load(const std::string& description, Arrays&... arrays) {
-    std::ifstream in(entry_path(description), std::ios::binary);
-    if (!in) return false;
-    char m[sizeof magic];
+    std::ifstream file(entry_path(description), std::ios::binary);
+    if (!file) return false;
+    const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    std::uint64_t hash = 0;
+    if (text.size() < sizeof magic + sizeof hash || std::memcmp(text.data(), magic, sizeof magic) != 0) return false;
+    const std::string_view body(text.data() + sizeof magic, text.size() - sizeof magic - sizeof hash);
+    std::memcpy(&hash, body.data() + body.size(), sizeof hash);
+    if (hash != fnv1a(body)) return false;
+    std::istringstream in{std::string(body)};
     std::vector<char> stored;
-    if (!in.read(m, sizeof m) || std::memcmp(m, magic, sizeof m) != 0 || !read_array(in, stored)) return false;
-    if (std::string(stored.begin(), stored.end()) != description) return false;
-    return (read_array(in, arrays) && ...);
+    if (!read_array(in, stored) || std::string(stored.begin(), stored.end()) != description) return false;
+    return (read_array(in, arrays) && ...) && in.peek() == std::char_traits<char>::eof();
 }
 
 template <class... Arrays>
 void SceneCache::store(const std::string& description, const Arrays&... arrays) {
+    std::ostringstream body;
+    write_array(body, std::vector<char>(description.begin(), description.end()));
+    (write_array(body, arrays), ...);
+    const std::string text = body.str();
+    const std::uint64_t hash = fnv1a(text);
     AtomicFile file(entry_path(description).string(), std::ios::binary);
     file.stream().write(magic, sizeof magic);
-    write_array(file.stream(), std::vector<char>(description.begin(), description.end()));
-    (write_array(file.stream(), arrays), ...);
+    file.stream().write(text.data(), std::streamsize(text.size()));
+    file.stream().write(reinterpret_cast<const char*>(&hash), sizeof hash);
     file.commit();
 }
 
