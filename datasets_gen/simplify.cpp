@@ -30,7 +30,7 @@ std::string number(double x) {
 
 TriMesh to_trimesh(const Mesh& mesh) {
     // OpenMesh would also print its complaint; the error below says it.
-    static const bool silenced = (OpenMesh::omerr().disable(), true);
+    static const bool silenced = (omerr().disable(), true);
     (void)silenced;
     TriMesh tri;
     tri.reserve(mesh.vertices().size(), 3 * mesh.size(), mesh.size());
