@@ -47,7 +47,8 @@ std::vector<Ray> make_edges(const Mesh& mesh, std::size_t count, std::uint64_t s
     for (std::size_t i = 0; i < count; ++i) {
         const Edge& edge = edges[uniform_index(random, edges.size())];
         const Vec3d a(mesh.vertices()[edge.first]), b(mesh.vertices()[edge.second]);
-        const Vec3d target = i % 2 == 0 ? (random.next_u64() & 1 ? a : b) : Vec3d(Vec3f(a + (b - a) * random.uniform()));
+        const Vec3d target =
+            i % 2 == 0 ? (random.next_u64() & 1 ? a : b) : Vec3d(Vec3f(a + (b - a) * random.uniform()));
         const Vec3d org(Vec3f(centre + uniform_direction(random) * radius));
         rays.push_back({Vec3f(org), Vec3f(target - org)});
     }

@@ -18,7 +18,8 @@ RayKindParams resolve_params(const RayKindInfo& info, const std::map<std::string
     for (const RayKindParam& p : info.params) keys.push_back(p.key);
     RayKindParams out;
     for (const auto& [key, value] : given) {
-        const auto param = std::find_if(info.params.begin(), info.params.end(), [&](const auto& p) { return p.key == key; });
+        const auto param =
+            std::find_if(info.params.begin(), info.params.end(), [&](const auto& p) { return p.key == key; });
         if (param == info.params.end())
             throw RayKindError("ray kind '" + info.name + "': unknown parameter '" + key + "', expected " +
                                (keys.empty() ? "none" : "one of " + join(keys)));

@@ -142,7 +142,8 @@ TEST(DiffuseRays, RobustOffsetAvoidsTheSelfHitsOfTheBareHitPoint) {
     for (const Case& c : {Case{"plane", plane.mesh, "camera"}, Case{"sphere", sphere, "camera"},
                           Case{"sphere", sphere, "random"}}) {
         const std::size_t count = 2000;
-        const double robust = self_hit_rate(c.mesh, generate_rays("diffuse", c.mesh, count, 5, {{"primary", c.primary}}));
+        const double robust =
+            self_hit_rate(c.mesh, generate_rays("diffuse", c.mesh, count, 5, {{"primary", c.primary}}));
         const double none = self_hit_rate(
             c.mesh, generate_rays("diffuse", c.mesh, count, 5, {{"primary", c.primary}, {"offset", "none"}}));
         std::cout << "[ self-hits ] diffuse on " << c.name << " from " << c.primary << ": robust " << robust
@@ -212,7 +213,8 @@ void expect_rays_reach_edges(const Mesh& mesh, bool shared_only) {
         const double bound = rounding_bound(r);
         double to_edge = INFINITY, to_vertex = INFINITY;
         for (const EdgeKey& e : edges)
-            to_edge = std::min(to_edge, distance_to_segment(p, d3(mesh.vertices()[e.first]), d3(mesh.vertices()[e.second])));
+            to_edge = std::min(to_edge,
+                               distance_to_segment(p, d3(mesh.vertices()[e.first]), d3(mesh.vertices()[e.second])));
         for (std::uint32_t v : vertices) to_vertex = std::min(to_vertex, length(p - d3(mesh.vertices()[v])));
         ASSERT_LE(to_edge, bound) << "ray misses every " << (shared_only ? "shared " : "") << "edge";
         worst = std::max(worst, to_edge / bound);
@@ -296,9 +298,11 @@ void expect_axis_rays(const Mesh& mesh) {
         if (!face) {
             ASSERT_TRUE(vertex_planes[axis].count(o)) << "origin on no vertex plane across the ray";
             // ... and the ray runs in a second plane through a vertex.
-            const bool in_vertex_plane = std::any_of(mesh.vertices().begin(), mesh.vertices().end(), [&](const Vec3f& v) {
-                return v[axis] == o && (v[(axis + 1) % 3] == r.org[(axis + 1) % 3] || v[(axis + 2) % 3] == r.org[(axis + 2) % 3]);
-            });
+            const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+            const bool in_vertex_plane =
+                std::any_of(mesh.vertices().begin(), mesh.vertices().end(), [&](const Vec3f& v) {
+                    return v[axis] == o && (v[b] == r.org[b] || v[c] == r.org[c]);
+                });
             ASSERT_TRUE(in_vertex_plane);
         }
     }
@@ -340,7 +344,8 @@ TEST(RayKindParams, DefaultsAreWhatTheOldOverloadUses) {
         }
     }
     // A parameter that is given changes the rays.
-    const auto robust = generate_rays("diffuse", mesh, 50, 3), none = generate_rays("diffuse", mesh, 50, 3, {{"offset", "none"}});
+    const auto robust = generate_rays("diffuse", mesh, 50, 3);
+    const auto none = generate_rays("diffuse", mesh, 50, 3, {{"offset", "none"}});
     EXPECT_NE(robust[0].org, none[0].org);
 }
 

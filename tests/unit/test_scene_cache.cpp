@@ -197,7 +197,9 @@ TEST_F(SceneCacheTest, DataRoundTripsBitForBit) {
         cache.rays("empty", [] { return std::vector<Ray>{}; });
     }
     SceneCache cache(dir_);
-    const auto never = [](auto value) { return [value]() -> decltype(value) { throw std::logic_error("made again"); }; };
+    const auto never = [](auto value) {
+        return [value]() -> decltype(value) { throw std::logic_error("made again"); };
+    };
     const Mesh m = cache.mesh("m", never(Mesh()));
     EXPECT_EQ(m.vertices(), mesh.vertices());
     EXPECT_EQ(m.indices(), mesh.indices());
