@@ -23,7 +23,7 @@ SurfacePoint surface_point(const Mesh& mesh, const Ray& ray, const Hit& hit) {
     const Vec3f error = (abs(tri.p0 * b0) + abs(tri.p1 * hit.u) + abs(tri.p2 * hit.v)) * gamma_bound(7);
     Vec3d n = normalize(cross(Vec3d(tri.p1) - Vec3d(tri.p0), Vec3d(tri.p2) - Vec3d(tri.p0)));
     if (dot(n, Vec3d(ray.dir)) > 0) n = -n;
-    return {p, error, n, std::uint32_t(hit.prim)};
+    return {p, error, n};
 }
 
 }  // namespace

@@ -17,7 +17,6 @@ struct SurfacePoint {
     Vec3f p;
     Vec3f error;
     Vec3d normal;
-    std::uint32_t prim;
 };
 
 /// `count` first hits of the primary kind `primary` (`camera` or `random`),
