@@ -89,7 +89,7 @@ private:
                 // boxes are tested.
                 for (const std::uint32_t child : {near, far}) {
                     const BvhNode& c = nodes_[child];
-                    c.is_leaf() ? triangles_.prefetch(c.index, c.count) : __builtin_prefetch(&nodes_[c.index]);
+                    c.is_leaf() ? triangles_.prefetch(c.index, c.count) : prefetch_lines(&nodes_[c.index], 2 * sizeof(BvhNode));
                 }
                 float t_near, t_far;
                 const bool hit_near = slab_test<Robust>(slab_ray, box_lanes(nodes_[near].bounds), ray.tmin, best.t, t_near);

@@ -6,6 +6,7 @@
 
 #include "bvh/builder.h"
 #include "bvh/huge_page_allocator.h"
+#include "bvh/prefetch.h"
 #include "core/mesh.h"
 #include "kernels/triangle_range.h"
 
@@ -31,10 +32,8 @@ public:
     }
     /// Starts fetching the cache lines of a run of triangles.
     void prefetch(std::uint32_t first, std::uint32_t count) const {
-        const char* begin = reinterpret_cast<const char*>(tris_.data() + first);
-        const char* end = reinterpret_cast<const char*>(tris_.data() + first + count);
-        for (const char* p = begin; p < end; p += 64) __builtin_prefetch(p);
-        __builtin_prefetch(prims_.data() + first);
+        prefetch_lines(tris_.data() + first, count * sizeof(Triangle));
+        prefetch_lines(prims_.data() + first, 1);
     }
     std::size_t size() const { return tris_.size(); }
     std::span<const std::uint32_t> prims() const { return prims_; }

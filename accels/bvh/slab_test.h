@@ -29,17 +29,18 @@ struct LanesOf<1> {
 template <int W>
 using Lanes = typename LanesOf<W>::type;
 
-/// A box per lane, axis by axis.
+/// A box per lane, axis by axis: bound[0] = lo, bound[1] = hi, so a ray picks
+/// its near and far planes by index (no branch per node).
 template <int W>
 struct BoxLanes {
-    Lanes<W> lo[3], hi[3];
+    Lanes<W> bound[2][3];
 };
 
-inline BoxLanes<1> box_lanes(const AABB& b) { return {{b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}}; }
+inline BoxLanes<1> box_lanes(const AABB& b) { return {{{b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}}}; }
 
 struct SlabRay {
     float org[3], inv_dir[3];
-    bool negative[3];  ///< the near plane of the axis is `hi`
+    int negative[3];  ///< 1 where the near plane of the axis is `hi`
     explicit SlabRay(const Ray& r) {
         const BoxRay b(r);
         for (int a = 0; a < 3; ++a) {
@@ -58,8 +59,8 @@ template <bool Robust, int W>
                                              Lanes<W>& tnear) {
     Lanes<W> t0 = tmin, t1 = tmax;
     for (int a = 0; a < 3; ++a) {
-        const Lanes<W> tn = ((r.negative[a] ? box.hi[a] : box.lo[a]) - r.org[a]) * r.inv_dir[a];
-        Lanes<W> tf = ((r.negative[a] ? box.lo[a] : box.hi[a]) - r.org[a]) * r.inv_dir[a];
+        const Lanes<W> tn = (box.bound[r.negative[a]][a] - r.org[a]) * r.inv_dir[a];
+        Lanes<W> tf = (box.bound[1 - r.negative[a]][a] - r.org[a]) * r.inv_dir[a];
         if constexpr (Robust) tf = tf * (1 + 2 * gamma_bound(3));
         t0 = tn > t0 ? tn : t0;  // NaN-ignoring max and min, as in aabb.h
         t1 = tf < t1 ? tf : t1;

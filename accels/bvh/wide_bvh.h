@@ -55,12 +55,12 @@ std::vector<WideNode<W>> collapse(std::span<const BvhNode> binary) {
         const std::uint32_t index = std::uint32_t(wide.size());
         wide.emplace_back();
         for (int lane = 0; lane < W; ++lane) {
-            for (int a = 0; a < 3; ++a) wide[index].boxes.lo[a][lane] = INFINITY, wide[index].boxes.hi[a][lane] = -INFINITY;
+            for (int a = 0; a < 3; ++a) wide[index].boxes.bound[0][a][lane] = INFINITY, wide[index].boxes.bound[1][a][lane] = -INFINITY;
             wide[index].child[lane] = wide[index].count[lane] = 0;
         }
         for (std::size_t lane = 0; lane < children.size(); ++lane) {
             const BvhNode& c = binary[children[lane]];
-            for (int a = 0; a < 3; ++a) wide[index].boxes.lo[a][lane] = c.bounds.lo[a], wide[index].boxes.hi[a][lane] = c.bounds.hi[a];
+            for (int a = 0; a < 3; ++a) wide[index].boxes.bound[0][a][lane] = c.bounds.lo[a], wide[index].boxes.bound[1][a][lane] = c.bounds.hi[a];
             std::uint32_t child = c.index, count = c.count;
             if (!c.is_leaf()) {
                 std::uint32_t grand[W];
@@ -194,8 +194,7 @@ private:
             triangles_.prefetch(child, count);
             return;
         }
-        const char* p = reinterpret_cast<const char*>(&nodes_[child]);
-        for (std::size_t line = 0; line < sizeof(WideNode<W>); line += 64) __builtin_prefetch(p + line);
+        prefetch_lines(&nodes_[child], sizeof(WideNode<W>));
     }
 
     /// Deepest leaf below wide node `n`; a leaf in the root's slots has depth 1.
@@ -203,7 +202,7 @@ private:
         if (nodes_.empty()) return 0;
         std::size_t deepest = 0;
         for (int lane = 0; lane < W; ++lane) {
-            if (!(nodes_[n].boxes.lo[0][lane] <= nodes_[n].boxes.hi[0][lane])) continue;  // unused slot
+            if (!(nodes_[n].boxes.bound[0][0][lane] <= nodes_[n].boxes.bound[1][0][lane])) continue;  // unused slot
             deepest = std::max(deepest, 1 + (nodes_[n].count[lane] ? 0 : depth_of(nodes_[n].child[lane])));
         }
         return deepest;
