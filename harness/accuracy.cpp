@@ -3,13 +3,31 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <tuple>
 #include <vector>
 
 namespace raybench {
 
+namespace {
+
+/// (p99, max) of `values`, which it reorders.
+std::pair<double, double> p99_and_max(std::vector<double>& values) {
+    if (values.empty()) return {0, 0};
+    const std::size_t k = std::min(values.size() - 1, std::size_t(std::ceil(0.99 * double(values.size()))) - 1);
+    std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(k), values.end());
+    return {values[k], *std::max_element(values.begin(), values.end())};
+}
+
+void check_sizes(std::size_t a, std::size_t b, const char* what) {
+    if (a != b) throw std::invalid_argument(std::string(what) + ": different ray counts");
+}
+
+}  // namespace
+
 AccuracyMetrics compare_closest(std::span<const Hit> reference, std::span<const Hit> candidate,
                                 double rel_t_tolerance) {
-    if (reference.size() != candidate.size()) throw std::invalid_argument("compare_closest: different ray counts");
+    check_sizes(reference.size(), candidate.size(), "compare_closest");
     AccuracyMetrics m;
     m.rays = reference.size();
     std::vector<double> errors;
@@ -32,17 +50,35 @@ AccuracyMetrics compare_closest(std::span<const Hit> reference, std::span<const 
         }
         errors.push_back(error);
     }
-    if (!errors.empty()) {
-        const std::size_t k = std::min(errors.size() - 1, std::size_t(std::ceil(0.99 * double(errors.size()))) - 1);
-        std::nth_element(errors.begin(), errors.begin() + std::ptrdiff_t(k), errors.end());
-        m.p99_rel_t_error = errors[k];
-        m.max_rel_t_error = *std::max_element(errors.begin(), errors.end());
+    std::tie(m.p99_rel_t_error, m.max_rel_t_error) = p99_and_max(errors);
+    return m;
+}
+
+AccuracyMetrics compare_simplified(std::span<const Hit> reference, std::span<const Hit> candidate,
+                                   std::span<const Ray> rays, double scene_diagonal) {
+    check_sizes(reference.size(), candidate.size(), "compare_simplified");
+    check_sizes(reference.size(), rays.size(), "compare_simplified");
+    AccuracyMetrics m;
+    m.rays = reference.size();
+    std::vector<double> distances;
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+        const Hit& r = reference[i];
+        const Hit& c = candidate[i];
+        m.reference_hits += r.found();
+        if (r.found() != c.found()) {
+            (r.found() ? m.misses : m.false_hits)++;
+        } else if (r.found()) {
+            // Both points lie on the same ray, so their distance is |dt| |d|.
+            const double d = std::abs(double(c.t) - double(r.t)) * length(Vec3d(rays[i].dir));
+            distances.push_back(scene_diagonal > 0 ? d / scene_diagonal : d);
+        }
     }
+    std::tie(m.p99_hit_distance, m.max_hit_distance) = p99_and_max(distances);
     return m;
 }
 
 AccuracyMetrics compare_any(std::span<const std::uint8_t> reference, std::span<const std::uint8_t> candidate) {
-    if (reference.size() != candidate.size()) throw std::invalid_argument("compare_any: different ray counts");
+    check_sizes(reference.size(), candidate.size(), "compare_any");
     AccuracyMetrics m;
     m.rays = reference.size();
     for (std::size_t i = 0; i < reference.size(); ++i) {

@@ -54,21 +54,44 @@ double median(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/// Fills the unset fields of `req` from the scene's needs in the context
+/// (`needs:NAME` = "query=any,max_error=0.0001,rays=1e+08"), then defaults.
+AdviceRequest with_needs(AdviceRequest req, const nlohmann::json& context) {
+    const std::string key = "needs:" + req.scene;
+    if (context.contains(key) && context[key].is_string()) {
+        std::stringstream items(context[key].get<std::string>());
+        for (std::string item; std::getline(items, item, ',');) {
+            const std::size_t eq = item.find('=');
+            if (eq == std::string::npos) continue;
+            const std::string k = item.substr(0, eq), v = item.substr(eq + 1);
+            if (k == "query" && !req.query) req.query = v == "any" ? Query::any : Query::closest;
+            if (k == "max_error" && !req.max_error) req.max_error = std::stod(v);
+            if (k == "rays" && !req.rays) req.rays = std::stod(v);
+        }
+    }
+    if (!req.query) req.query = Query::closest;
+    if (!req.max_error) req.max_error = 0;
+    if (!req.rays) req.rays = 1e6;
+    return req;
+}
+
 }  // namespace
 
-Advice advise(const AdviceRequest& req) {
-    std::ifstream in(req.results);
-    if (!in) throw std::runtime_error(req.results + ": cannot open");
+Advice advise(const AdviceRequest& request) {
+    std::ifstream in(request.results);
+    if (!in) throw std::runtime_error(request.results + ": cannot open");
     std::stringstream text;
     text << in.rdbuf();
     nlohmann::json results;
     try {
         results = nlohmann::json::parse(non_finite_to_null(text.str()));
     } catch (const nlohmann::json::exception& e) {
-        throw std::runtime_error(req.results + ": " + e.what());
+        throw std::runtime_error(request.results + ": " + e.what());
     }
     if (!results.contains("benchmarks") || !results["benchmarks"].is_array())
-        throw std::runtime_error(req.results + ": not a raybench result file (no benchmarks)");
+        throw std::runtime_error(request.results + ": not a raybench result file (no benchmarks)");
+    const AdviceRequest req = with_needs(request, results.value("context", nlohmann::json::object()));
+    const double max_error = *req.max_error;
 
     const std::string query = req.query == Query::closest ? "closest" : "any";
     // Repetitions of one configuration, gathered by name.
@@ -102,6 +125,7 @@ Advice advise(const AdviceRequest& req) {
                                  " triangles (measured: " + list(sizes) + ")");
 
     Advice advice;
+    advice.request = req;
     std::set<std::string> families;
     for (const auto& [name, reps] : runs) {
         Candidate c;
@@ -117,7 +141,7 @@ Advice advise(const AdviceRequest& req) {
         const nlohmann::json& r = *reps.front();
         const double wrong = r.value("misses", 0.0) + r.value("false_hits", 0.0) + r.value("wrong_prim", 0.0);
         c.error = r.value("rays", 0.0) > 0 ? wrong / r.value("rays", 1.0) : 0.0;
-        c.cost_seconds = c.rays_per_second > 0 ? c.build_seconds + req.rays / c.rays_per_second : INFINITY;
+        c.cost_seconds = c.rays_per_second > 0 ? c.build_seconds + *req.rays / c.rays_per_second : INFINITY;
         families.insert(c.spec.substr(0, c.spec.find(':')));
         advice.ranked.push_back(std::move(c));
     }
@@ -126,13 +150,13 @@ Advice advise(const AdviceRequest& req) {
 
     // Accurate enough first, then by cost; the rest keep their reason.
     std::stable_sort(advice.ranked.begin(), advice.ranked.end(), [&](const Candidate& a, const Candidate& b) {
-        const bool ok_a = a.error <= req.max_error, ok_b = b.error <= req.max_error;
+        const bool ok_a = a.error <= max_error, ok_b = b.error <= max_error;
         return ok_a != ok_b ? ok_a : a.cost_seconds < b.cost_seconds;
     });
     const Candidate& best = advice.ranked.front();
-    if (best.error > req.max_error)
+    if (best.error > max_error)
         throw std::runtime_error("nothing measured for scene '" + req.scene + "' meets --max-error " +
-                                 number(req.max_error) + ": the most accurate, " + best.spec + ", errs on " +
+                                 number(max_error) + ": the most accurate, " + best.spec + ", errs on " +
                                  number(std::min_element(advice.ranked.begin(), advice.ranked.end(),
                                                          [](const Candidate& a, const Candidate& b) {
                                                              return a.error < b.error;
@@ -140,8 +164,8 @@ Advice advise(const AdviceRequest& req) {
                                  " of its rays");
     for (std::size_t i = 0; i < advice.ranked.size(); ++i) {
         Candidate& c = advice.ranked[i];
-        if (c.error > req.max_error)
-            c.verdict = "too inaccurate: errs on " + number(c.error) + " of rays > " + number(req.max_error);
+        if (c.error > max_error)
+            c.verdict = "too inaccurate: errs on " + number(c.error) + " of rays > " + number(max_error);
         else if (i == 0)
             c.verdict = "chosen";
         else if (i == 1)

@@ -13,9 +13,11 @@ struct AdviceRequest {
     std::string results;  ///< a `raybench bench` result file
     std::string scene;
     std::optional<std::size_t> tris;  ///< required when the scene was measured at several sizes
-    double rays = 1e6;                ///< how many rays the user will trace with one build
-    Query query = Query::closest;
-    double max_error = 0;  ///< largest acceptable fraction of wrong answers
+    // Unset: the scene's declared `needs` (in the results' context), else
+    // 1e6 rays, closest hits, no error allowed.
+    std::optional<double> rays;       ///< how many rays the user will trace with one build
+    std::optional<Query> query;
+    std::optional<double> max_error;  ///< largest acceptable fraction of wrong answers
     int threads = 1;
 };
 
@@ -31,6 +33,7 @@ struct Candidate {
 };
 
 struct Advice {
+    AdviceRequest request;                 ///< with every default filled in
     std::vector<Candidate> ranked;         ///< chosen first, then runner-up, then the rest by cost
     std::vector<std::string> unmeasured;   ///< structure families with no result for this scene
 };

@@ -15,6 +15,7 @@
 #include <iostream>
 #include <map>
 #include <regex>
+#include <tuple>
 #include <unistd.h>
 
 #include "accuracy.h"
@@ -26,6 +27,7 @@
 #include "mesh_io.h"
 #include "rays/ray_kinds.h"
 #include "scene_cache.h"
+#include "simplify.h"
 #include "trace.h"
 
 namespace raybench {
@@ -41,9 +43,12 @@ Shard Shard::parse(const std::string& text) {
 
 namespace {
 
-/// A scene at one size, with its rays and the reference's answers to them.
+/// A scene at one size, with its rays and the reference's answers to them
+/// on the full mesh; `mesh` is what the structures are built from (the full
+/// mesh, or a simplification of it traced with the same rays).
 struct PreparedScene {
     Mesh mesh;
+    double diagonal = 0;  ///< of the full mesh's bounds
     std::vector<Ray> rays;
     std::vector<Hit> reference_hits;
     std::vector<std::uint8_t> reference_occluded;
@@ -63,11 +68,12 @@ std::string mesh_description(const SceneSpec& s, std::size_t tris) {
     return d;
 }
 
-PreparedScene prepare(SceneCache& cache, const SceneSpec& s, std::size_t tris) {
+PreparedScene prepare(SceneCache& cache, const SceneSpec& s, std::size_t tris, double ratio) {
     PreparedScene p;
     const std::string md = mesh_description(s, tris);
     p.mesh = s.mesh.empty() ? cache.mesh(md, [&] { return generate(s.generator, tris, s.seed, s.set); })
                             : read_mesh(s.mesh);
+    p.diagonal = p.mesh.bounds().diagonal();
     const std::string rd = md + "|rays=" + s.rays + "|count=" + std::to_string(s.ray_count) + "|seed=" +
                            std::to_string(s.seed);
     p.rays = cache.rays(rd, [&] { return generate_rays(s.rays, p.mesh, s.ray_count, s.seed); });
@@ -82,6 +88,11 @@ PreparedScene prepare(SceneCache& cache, const SceneSpec& s, std::size_t tris) {
     p.reference_hits = cache.hits(hd + "|closest", [&] { return tracer.trace(ref(), p.rays, Query::closest).hits; });
     p.reference_occluded =
         cache.flags(hd + "|any", [&] { return tracer.trace(ref(), p.rays, Query::any).occluded; });
+    if (ratio != 1.0) {
+        reference.reset();
+        const Mesh& full = p.mesh;
+        p.mesh = cache.mesh(md + "|simplify=" + std::to_string(ratio), [&] { return simplify(full, ratio); });
+    }
     return p;
 }
 
@@ -128,10 +139,10 @@ private:
     };
 
     const PreparedScene& scene_for(const BenchCase& c) {
-        const auto key = std::make_pair(c.scene, c.tris);
+        const auto key = std::make_tuple(c.scene, c.tris, c.simplify);
         if (scene_key_ != key) {
             scene_.reset();  // free the old scene before making the new one
-            scene_ = std::make_unique<PreparedScene>(prepare(cache_, *c.scene, c.tris));
+            scene_ = std::make_unique<PreparedScene>(prepare(cache_, *c.scene, c.tris, c.simplify));
             scene_key_ = key;
         }
         return *scene_;
@@ -154,8 +165,9 @@ private:
             state_.counted = state_.accel->count(s.rays, c.query, state_.counts);
             Tracer tracer(c.threads);
             const TraceResult r = tracer.trace(*state_.accel, s.rays, c.query);
-            state_.accuracy = c.query == Query::closest ? compare_closest(s.reference_hits, r.hits)
-                                                        : compare_any(s.reference_occluded, r.occluded);
+            state_.accuracy = c.query == Query::any ? compare_any(s.reference_occluded, r.occluded)
+                              : c.simplify == 1.0 ? compare_closest(s.reference_hits, r.hits)
+                                                  : compare_simplified(s.reference_hits, r.hits, s.rays, s.diagonal);
         } catch (const std::exception& e) {
             state_.error = e.what();
             failed_ = true;
@@ -205,6 +217,11 @@ private:
         st.counters["wrong_prim"] = double(a.wrong_prim);
         st.counters["max_rel_t_error"] = a.max_rel_t_error;
         st.counters["p99_rel_t_error"] = a.p99_rel_t_error;
+        st.counters["simplify"] = c.simplify;
+        if (c.simplify != 1.0 && c.query == Query::closest) {
+            st.counters["max_hit_distance"] = a.max_hit_distance;
+            st.counters["p99_hit_distance"] = a.p99_hit_distance;
+        }
         st.SetLabel(state_.accel->spec());
     }
 
@@ -224,13 +241,13 @@ private:
     std::size_t current_ = std::size_t(-1);
     CaseState state_;
     std::unique_ptr<PreparedScene> scene_;
-    std::pair<const SceneSpec*, std::size_t> scene_key_{nullptr, 0};
+    std::tuple<const SceneSpec*, std::size_t, double> scene_key_{nullptr, 0, 0.0};
     bool failed_ = false;
 };
 
 }  // namespace
 
-std::vector<BenchCase> select_cases(const Sweep& sweep, const std::string& filter, Shard shard) {
+std::vector<BenchCase> select_cases(const Sweep& sweep, const std::string& filter, Shard shard, bool only_needed) {
     std::vector<BenchCase> all = expand(sweep);
     std::vector<BenchCase> out;
     std::regex re;
@@ -240,7 +257,8 @@ std::vector<BenchCase> select_cases(const Sweep& sweep, const std::string& filte
         throw std::invalid_argument("--filter '" + filter + "': " + e.what());
     }
     for (std::size_t i = 0; i < all.size(); ++i)
-        if (int(i % std::size_t(shard.count)) == shard.index - 1 && std::regex_search(all[i].name(), re))
+        if (int(i % std::size_t(shard.count)) == shard.index - 1 && std::regex_search(all[i].name(), re) &&
+            (!only_needed || all[i].scene->needs.admits(all[i].accel, all[i].query)))
             out.push_back(all[i]);
     return out;
 }
@@ -248,7 +266,7 @@ std::vector<BenchCase> select_cases(const Sweep& sweep, const std::string& filte
 int run_bench(const BenchOptions& o) {
     Sweep sweep = load_sweep(o.config);
     if (o.threads) sweep.threads = {*o.threads};
-    std::vector<BenchCase> cases = select_cases(sweep, o.filter, o.shard);
+    std::vector<BenchCase> cases = select_cases(sweep, o.filter, o.shard, o.only_needed);
     if (cases.empty()) throw std::invalid_argument(o.config + ": no benchmark matches the filter and shard");
 
     SceneCache cache(o.cache_dir.empty() ? SceneCache::default_dir() : std::filesystem::path(o.cache_dir));
@@ -257,6 +275,8 @@ int run_bench(const BenchOptions& o) {
     benchmark::AddCustomContext("sweep_sha256", sweep.sha256);
     benchmark::AddCustomContext("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count));
     benchmark::AddCustomContext("raybench_reference", reference_spec);
+    for (const SceneSpec& scene : sweep.scenes)
+        if (!scene.needs.empty()) benchmark::AddCustomContext("needs:" + scene.name, scene.needs.text());
 
     // Google Benchmark writes its JSON to a temporary file beside the target;
     // only a finished run renames it into place.

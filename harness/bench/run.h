@@ -21,12 +21,16 @@ struct BenchOptions {
     std::optional<int> threads; ///< replaces the sweep's thread list
     Shard shard;
     std::string cache_dir;      ///< empty = SceneCache::default_dir()
+    bool only_needed = false;   ///< skip what cannot meet a scene's `needs`
 };
 
 /// The cases of `sweep` in `shard` whose names match `filter`. Shards cut the
 /// full expansion before the filter, so a sweep's shards are disjoint and
 /// together cover it whatever the filter.
-std::vector<BenchCase> select_cases(const Sweep& sweep, const std::string& filter, Shard shard);
+/// With `only_needed`, cases a scene's `needs` rule out are dropped (after
+/// sharding, so shards stay aligned with an unfiltered run's).
+std::vector<BenchCase> select_cases(const Sweep& sweep, const std::string& filter, Shard shard,
+                                    bool only_needed = false);
 
 /// Returns the process exit code.
 int run_bench(const BenchOptions& options);

@@ -121,11 +121,13 @@ void check_generator(const Reporter& r, const toml::table& t, const SceneSpec& s
 }
 
 SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesystem::path& folder) {
-    r.only_keys(t, {"name", "generator", "mesh", "tris", "set", "rays", "ray_count", "seed"}, "[[scene]]");
+    r.only_keys(t, {"name", "generator", "mesh", "tris", "set", "rays", "ray_count", "seed", "simplify", "needs"},
+                "[[scene]]");
     SceneSpec s;
     s.name = r.get<std::string>(t, "name", "a string", "");
     if (s.name.empty()) r.fail(t.source(), "[[scene]] needs a 'name'");
-    if (s.name.find('/') != std::string::npos) r.fail(r.where(t, "name"), "scene names may not contain '/'");
+    if (s.name.find_first_of("/@") != std::string::npos)
+        r.fail(r.where(t, "name"), "scene names may not contain '/' or '@'");
     s.generator = r.get<std::string>(t, "generator", "a string", "");
     s.mesh = r.get<std::string>(t, "mesh", "a string", "");
     if (s.generator.empty() == s.mesh.empty())
@@ -168,13 +170,59 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
     const std::int64_t seed = r.get<std::int64_t>(t, "seed", "a non-negative integer", 1);
     if (seed < 0) r.fail(r.where(t, "seed"), "'seed' must be non-negative");
     s.seed = std::uint64_t(seed);
+    s.simplify = r.list<double>(t, "simplify", "a ratio in (0, 1]", {1.0});
+    for (double ratio : s.simplify)
+        if (!(ratio > 0 && ratio <= 1)) r.fail(r.where(t, "simplify"), "'simplify' ratios must be in (0, 1]");
+    if (const toml::node* node = t.get("needs")) {
+        const toml::table* needs = node->as_table();
+        if (!needs) r.fail(node->source(), "'needs' must be a table, e.g. { query = \"any\", max_error = 1e-4 }");
+        r.only_keys(*needs, {"query", "max_error", "rays"}, "'needs'");
+        if (needs->get("query")) {
+            const std::string q = r.get<std::string>(*needs, "query", "\"closest\" or \"any\"", "");
+            if (q != "closest" && q != "any")
+                r.fail(r.where(*needs, "query"), "unknown query '" + q + "' in 'needs', expected closest or any");
+            s.needs.query = q == "closest" ? Query::closest : Query::any;
+        }
+        if (needs->get("max_error")) {
+            s.needs.max_error = r.get<double>(*needs, "max_error", "a number", 0);
+            if (!(*s.needs.max_error >= 0 && *s.needs.max_error <= 1))
+                r.fail(r.where(*needs, "max_error"), "'max_error' must be a fraction in [0, 1]");
+        }
+        if (needs->get("rays")) {
+            s.needs.rays = r.get<double>(*needs, "rays", "a number", 0);
+            if (!(*s.needs.rays > 0)) r.fail(r.where(*needs, "rays"), "'rays' in 'needs' must be positive");
+        }
+    }
     return s;
 }
 
 }  // namespace
 
+std::string SceneNeeds::text() const {
+    std::ostringstream out;
+    out.precision(6);
+    const char* sep = "";
+    if (query) out << sep << "query=" << query_name(*query), sep = ",";
+    if (max_error) out << sep << "max_error=" << *max_error, sep = ",";
+    if (rays) out << sep << "rays=" << *rays;
+    return out.str();
+}
+
+bool SceneNeeds::admits(const std::string& accel, Query q) const {
+    if (query && *query != q) return false;
+    if (!max_error || *max_error > 0) return true;
+    const Spec spec = parse_spec(accel);
+    if (spec.name() == "cgal") return true;
+    if (spec.name() == "embree") return false;
+    const KernelKind k = spec.kernel();
+    return k == KernelKind::wt || k == KernelKind::wt64;
+}
+
 std::string BenchCase::name() const {
-    return scene->name + "/" + std::to_string(tris) + "/" + scene->rays + "/" + accel + "/" + query_name(query) +
+    std::ostringstream scene_part;
+    scene_part << scene->name;
+    if (simplify != 1.0) scene_part << "@" << simplify;
+    return scene_part.str() + "/" + std::to_string(tris) + "/" + scene->rays + "/" + accel + "/" + query_name(query) +
            "/" + std::to_string(threads);
 }
 
@@ -252,9 +300,10 @@ std::vector<BenchCase> expand(const Sweep& sweep) {
     std::vector<BenchCase> cases;
     for (const SceneSpec& scene : sweep.scenes)
         for (std::size_t tris : scene.tris)
-            for (const std::string& accel : sweep.accels)
-                for (Query q : sweep.queries)
-                    for (int t : sweep.threads) cases.push_back({&scene, tris, accel, q, t});
+            for (double ratio : scene.simplify)
+                for (const std::string& accel : sweep.accels)
+                    for (Query q : sweep.queries)
+                        for (int t : sweep.threads) cases.push_back({&scene, tris, ratio, accel, q, t});
     return cases;
 }
 

@@ -19,6 +19,24 @@ struct SweepError : std::runtime_error {
 };
 
 /// One `[[scene]]`: a generated mesh at several sizes, or a mesh file.
+/// What a scene declares it requires (`needs = { query = "any",
+/// max_error = 1e-4, rays = 1e8 }`): `bench --only-needed` measures only what
+/// can meet it, and `advise` takes it as the scene's defaults.
+struct SceneNeeds {
+    std::optional<Query> query;
+    std::optional<double> max_error;  ///< largest acceptable fraction of wrong answers
+    std::optional<double> rays;       ///< rays traced per build
+
+    bool empty() const { return !query && !max_error && !rays; }
+    /// `query=any,max_error=0.0001,rays=1e+08`, for the results' context.
+    std::string text() const;
+    /// Whether a configuration can meet these needs before it is measured:
+    /// the query matches, and an exact requirement (max_error = 0) admits
+    /// only what guarantees watertightness — the in-house structures with
+    /// the watertight kernels, and CGAL's exact predicates.
+    bool admits(const std::string& accel, Query q) const;
+};
+
 struct SceneSpec {
     std::string name;
     std::string generator;             ///< empty when `mesh` is set
@@ -28,6 +46,10 @@ struct SceneSpec {
     std::string rays = "random";
     std::size_t ray_count = 100000;
     std::uint64_t seed = 1;
+    /// Simplification ratios (1 = the full mesh): each ratio < 1 traces the
+    /// same rays through the decimated mesh, scored against the full one.
+    std::vector<double> simplify = {1.0};
+    SceneNeeds needs;
 };
 
 struct Sweep {
@@ -46,17 +68,20 @@ struct Sweep {
 struct BenchCase {
     const SceneSpec* scene;
     std::size_t tris;
+    double simplify;    ///< 1 = the full mesh
     std::string accel;  ///< as written in the sweep
     Query query;
     int threads;
 
-    /// `scene/tris/rays/spec/query/threads`, stable across runs.
+    /// `scene/tris/rays/spec/query/threads`, stable across runs; a simplified
+    /// mesh shows as `scene@ratio`.
     std::string name() const;
 };
 
 Sweep load_sweep(const std::string& path);
 
-/// Every combination, in file order: scenes, sizes, accels, queries, threads.
+/// Every combination, in file order: scenes, sizes, simplification ratios,
+/// accels, queries, threads.
 std::vector<BenchCase> expand(const Sweep& sweep);
 
 }  // namespace raybench

@@ -14,15 +14,17 @@ namespace {
 struct AdviseOptions {
     AdviceRequest request;
     std::size_t tris = 0;
-    std::string query = "closest";
+    double rays = 0, max_error = -1;
+    std::string query;
 };
 
-void print(const AdviceRequest& r, const Advice& a) {
+void print(const Advice& a) {
+    const AdviceRequest& r = a.request;
     const Candidate& best = a.ranked.front();
     std::printf("Scene %s, %.3g rays per build, %s hits, %d thread(s), error at most %.3g:\n", r.scene.c_str(),
-                r.rays, r.query == Query::closest ? "closest" : "any", r.threads, r.max_error);
+                *r.rays, r.query == Query::closest ? "closest" : "any", r.threads, *r.max_error);
     std::printf("  use %s  (build %.3g s + %.3g rays at %.3g Mrays/s = %.3g s, error %.3g)\n\n", best.spec.c_str(),
-                best.build_seconds, r.rays, best.rays_per_second / 1e6, best.cost_seconds, best.error);
+                best.build_seconds, *r.rays, best.rays_per_second / 1e6, best.cost_seconds, best.error);
     std::printf("%-56s %10s %10s %10s %10s  %s\n", "configuration", "build s", "Mrays/s", "total s", "error",
                 "verdict");
     for (const Candidate& c : a.ranked)
@@ -39,21 +41,23 @@ void add_advise(CLI::App& app) {
     cmd->add_option("--results", o->request.results, "a raybench bench result file")->required();
     cmd->add_option("--scene", o->request.scene, "scene name from the sweep")->required();
     cmd->add_option("--tris", o->tris, "scene size, when it was measured at several");
-    cmd->add_option("--rays", o->request.rays, "rays traced per build")->capture_default_str()->check(
-        CLI::PositiveNumber);
-    cmd->add_option("--query", o->query, "closest or any")->capture_default_str()->check(
-        CLI::IsMember({"closest", "any"}));
-    cmd->add_option("--max-error", o->request.max_error, "largest acceptable fraction of wrong answers")
-        ->capture_default_str()
+    cmd->add_option("--rays", o->rays, "rays traced per build (default: the scene's needs, else 1e6)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--query", o->query, "closest or any (default: the scene's needs, else closest)")
+        ->check(CLI::IsMember({"closest", "any"}));
+    cmd->add_option("--max-error", o->max_error,
+                    "largest acceptable fraction of wrong answers (default: the scene's needs, else 0)")
         ->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--threads", o->request.threads, "thread count the results were measured with")
         ->capture_default_str()
         ->check(CLI::Range(1, 1024));
     cmd->callback([o] {
         AdviceRequest r = o->request;
-        r.query = parse_query(o->query);
+        if (!o->query.empty()) r.query = parse_query(o->query);
+        if (o->rays > 0) r.rays = o->rays;
+        if (o->max_error >= 0) r.max_error = o->max_error;
         if (o->tris > 0) r.tris = o->tris;
-        print(r, advise(r));
+        print(advise(r));
     });
 }
 

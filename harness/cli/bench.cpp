@@ -21,6 +21,7 @@ void add_bench(CLI::App& app) {
         CLI::Range(1, 1024));
     cmd->add_option("--shard", *shard, "run the i-th of N disjoint parts (1 <= i <= N)")->capture_default_str();
     cmd->add_option("--cache", o->cache_dir, "scene cache folder (default $RAYBENCH_CACHE or ~/.cache/raybench)");
+    cmd->add_flag("--only-needed", o->only_needed, "measure only what can meet each scene's declared needs");
     cmd->callback([o, shard, threads] {
         o->shard = Shard::parse(*shard);
         if (*threads > 0) o->threads = *threads;

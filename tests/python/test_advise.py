@@ -14,9 +14,9 @@ def entry(scene, spec, rate, build, misses=0, rays=1000, query="closest", tris=1
             "wrong_prim": 0, "label": spec}
 
 
-def results_file(tmp_path, entries):
+def results_file(tmp_path, entries, context=None):
     path = tmp_path / "results.json"
-    path.write_text(json.dumps({"context": {"machine_fingerprint": "x"}, "benchmarks": entries}))
+    path.write_text(json.dumps({"context": {"machine_fingerprint": "x", **(context or {})}, "benchmarks": entries}))
     return path
 
 
@@ -81,3 +81,18 @@ def test_impossible_requirements_and_bad_input_are_refused(cli, results, tmp_pat
     r = cli("advise", "--results", two_sizes, "--scene", "u", ok=False)
     assert r.returncode == 1 and "--tris" in r.stderr
     assert chosen(cli("advise", "--results", two_sizes, "--scene", "u", "--tris", "20").stdout) == "grid:res=8"
+
+
+def test_a_scenes_declared_needs_are_its_defaults(cli, tmp_path):
+    entries = []
+    for rep in range(3):
+        entries.append(entry("s", "grid:res=8", 1e6, 0.001, rep=rep))
+        entries.append(entry("s", "bvh:split=sah-binned", 1e7, 0.5, rep=rep))
+        entries.append(entry("s", "kdtree:split=sah", 2e8, 0.1, misses=10, rep=rep))
+    # The sweep said: many rays, a little error is fine -> the kd-tree.
+    path = results_file(tmp_path, entries, {"needs:s": "query=closest,max_error=0.05,rays=1e9"})
+    r = cli("advise", "--results", path, "--scene", "s")
+    assert chosen(r.stdout) == "kdtree:split=sah" and "1e+09 rays" in r.stdout
+    # A flag on the command line overrides the declared need.
+    assert chosen(cli("advise", "--results", path, "--scene", "s", "--max-error", "0").stdout) == "bvh:split=sah-binned"
+    assert chosen(cli("advise", "--results", path, "--scene", "s", "--rays", "1e3").stdout) == "grid:res=8"

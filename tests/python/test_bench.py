@@ -129,6 +129,29 @@ def test_progress_goes_to_stderr_only(cli, tmp_path):
     assert "elapsed" not in r.stdout and "ball/400/random/bvh" in r.stdout
 
 
+def test_simplified_meshes_are_scored_against_the_full_mesh(cli, tmp_path):
+    sweep = SWEEP.replace('accels = ["brute:kernel=mt", "brute:kernel=wt", "bvh:split=sah-binned", "embree:quality=medium"]',
+                          'accels = ["bvh:split=sah-binned"]')
+    sweep = sweep.replace('queries = ["closest", "any"]', 'queries = ["closest"]')
+    sweep = sweep.replace("tris = [400]", "tris = [4000]\nset = { bumps = 0.1 }\nsimplify = [1, 0.1]")
+    sweep = sweep.replace("ray_count = 300", "ray_count = 2000")
+    results = run_bench(cli, tmp_path, sweep)
+    rows = {b["run_name"]: b for b in results["benchmarks"] if b["run_type"] == "iteration"}
+    full = rows["ball/4000/random/bvh:split=sah-binned/closest/1"]
+    coarse = rows["ball@0.1/4000/random/bvh:split=sah-binned/closest/1"]
+    assert full["simplify"] == 1 and coarse["simplify"] == pytest.approx(0.1)
+    assert "p99_hit_distance" not in full
+    # A tenth of the triangles moves hit points (relative to the diagonal) and
+    # flips some rays near the silhouette, but only a little.
+    assert 0 < coarse["p99_hit_distance"] < 0.05
+    assert coarse["max_hit_distance"] >= coarse["p99_hit_distance"]
+    assert coarse["misses"] + coarse["false_hits"] < 0.1 * coarse["rays"]
+    # Counts and memory are those of the structure's own, coarser mesh.
+    assert abs(coarse["triangles"] - 0.1 * full["triangles"]) <= 0.05 * 0.1 * full["triangles"]
+    assert coarse["memory_bytes"] < 0.2 * full["memory_bytes"]
+    assert full["misses"] + full["false_hits"] + full["wrong_prim"] <= 3
+
+
 def test_google_benchmark_compare_reads_two_result_files(results, tmp_path):
     compare = Path("/usr/share/benchmark/compare.py")
     if not compare.is_file():

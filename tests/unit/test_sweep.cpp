@@ -76,6 +76,65 @@ TEST_F(SweepFile, ExpandsEveryCombinationWithStableNames) {
     EXPECT_EQ(names.size(), cases.size());
 }
 
+TEST_F(SweepFile, SimplificationRatiosMultiplyTheScenesEntries) {
+    const Sweep sweep = load_sweep(write(good_run + R"(
+[[scene]]
+name = "coarse"
+generator = "sphere"
+tris = 1000
+simplify = [1, 0.5, 0.125]
+)"));
+    const auto cases = expand(sweep);
+    ASSERT_EQ(cases.size(), 3u * 3 * 2 * 2);
+    EXPECT_EQ(cases.front().name(), "coarse/1000/random/brute/closest/1");
+    EXPECT_EQ(cases.back().name(), "coarse@0.125/1000/random/embree:quality=low/any/2");
+    EXPECT_NE(error_of(good_run + "[[scene]]\nname = \"c\"\ngenerator = \"sphere\"\nsimplify = [0]\n"), "");
+    EXPECT_NE(error_of(good_run + "[[scene]]\nname = \"c@1\"\ngenerator = \"sphere\"\n"), "");
+}
+
+TEST_F(SweepFile, DeclaredNeedsSelectWhatCanMeetThem) {
+    const std::string run = R"([run]
+accels = ["bvh:split=sah-binned", "bvh:split=sah-binned,kernel=wt", "kdtree:split=sah,kernel=wt64",
+          "embree:quality=medium,robust=1", "cgal"]
+queries = ["closest", "any"]
+)";
+    const Sweep sweep = load_sweep(write(run + R"(
+[[scene]]
+name = "exact"
+generator = "sphere"
+needs = { query = "any", max_error = 0, rays = 1e8 }
+
+[[scene]]
+name = "loose"
+generator = "sphere"
+needs = { max_error = 1e-3 }
+)"));
+    const SceneNeeds& exact = sweep.scenes[0].needs;
+    ASSERT_TRUE(exact.query && exact.max_error && exact.rays);
+    EXPECT_EQ(exact.text(), "query=any,max_error=0,rays=1e+08");
+    std::set<std::string> kept;
+    for (const BenchCase& c : select_cases(sweep, "", Shard{}, true)) kept.insert(c.name());
+    // Exact any-hit: the watertight kernels and CGAL's exact predicates only.
+    EXPECT_EQ(kept.count("exact/10000/random/bvh:split=sah-binned,kernel=wt/any/1"), 1u);
+    EXPECT_EQ(kept.count("exact/10000/random/kdtree:split=sah,kernel=wt64/any/1"), 1u);
+    EXPECT_EQ(kept.count("exact/10000/random/cgal/any/1"), 1u);
+    EXPECT_EQ(kept.count("exact/10000/random/bvh:split=sah-binned/any/1"), 0u);
+    EXPECT_EQ(kept.count("exact/10000/random/embree:quality=medium,robust=1/any/1"), 0u);
+    EXPECT_EQ(kept.count("exact/10000/random/cgal/closest/1"), 0u);
+    // A tolerance admits everything, both queries.
+    EXPECT_EQ(select_cases(sweep, "^loose/", Shard{}, true).size(), 5u * 2);
+    EXPECT_EQ(kept.size(), 3u + 10u);
+    EXPECT_EQ(select_cases(sweep, "", Shard{}, false).size(), 2u * 5 * 2);
+
+    const std::string scene = "[[scene]]\nname = \"s\"\ngenerator = \"sphere\"\n";
+    EXPECT_NE(error_of(run + scene + "needs = { query = \"nearest\" }\n").find("unknown query 'nearest'"),
+              std::string::npos);
+    EXPECT_NE(error_of(run + scene + "needs = { max_error = 2 }\n").find("fraction in [0, 1]"), std::string::npos);
+    EXPECT_NE(error_of(run + scene + "needs = { speed = 1 }\n").find("unknown key 'speed' in 'needs'"),
+              std::string::npos);
+    EXPECT_NE(error_of(run + scene + "needs = 3\n").find("'needs' must be a table"), std::string::npos);
+}
+
 TEST_F(SweepFile, ShardsAreDisjointAndCoverTheSweep) {
     const Sweep sweep = load_sweep(write(good_run + two_scenes));
     const auto all = expand(sweep);
