@@ -1,6 +1,6 @@
 // Haines' "teapot in a stadium": a small, densely tessellated closed model
-// (a bumpy sphere of radius 1 at the origin) inside a huge, coarse closed box,
-// the room. Nearly all triangles sit in a speck of the bounds, which is what
+// (a bumpy sphere at the origin) inside a huge, coarse closed box, the room
+// [-1, 1]^3 like every generator's bounds. Nearly all triangles sit in a speck of the bounds, which is what
 // drowns a uniform grid sized from the bounds.
 #include <algorithm>
 #include <cmath>
@@ -15,10 +15,11 @@ namespace {
 // `room_cells` x `room_cells` quads (a few hundred triangles in all).
 constexpr double room_share = 0.1;
 constexpr std::size_t room_cells = 5;
-constexpr double model_radius = 1.0, model_bumps = 0.2;
+constexpr double model_bumps = 0.2;
 
 Shape make_teapot_stadium(const GeneratorRequest& request) {
     const double room = request.params.at("room");
+    const double model_radius = 1.0 / room;  // `room` model diameters across the room's edge of 2
     const auto per_face = std::clamp<std::size_t>(
         std::size_t(std::sqrt(room_share * double(request.tris) / 12)), 1, room_cells);
     const std::size_t room_triangles = 12 * per_face * per_face;
@@ -27,9 +28,7 @@ Shape make_teapot_stadium(const GeneratorRequest& request) {
                                    request.seed,
                                    {{"radius", model_radius}, {"bumps", model_bumps}}};
     Shape s = sphere_generator().make(model_request);
-    // The room is `room` times the model's diameter across, centred on it.
-    const double half = room * model_radius;
-    add_box(s, {-half, -half, -half}, {half, half, half}, per_face);
+    add_box(s, {-1, -1, -1}, {1, 1, 1}, per_face);
     return s;
 }
 
@@ -37,7 +36,7 @@ Shape make_teapot_stadium(const GeneratorRequest& request) {
 
 ShapeGenerator teapot_stadium_generator() {
     return {"teapot-stadium",
-            "bumpy unit sphere with nearly all triangles inside a coarse closed box `room` times its size; both closed",
+            "bumpy sphere of radius 1/room holding nearly all triangles inside a coarse closed box [-1,1]^3; both closed",
             true,
             {{"room", 1000, 2, 1e6, "edge of the room over the model's diameter"}},
             make_teapot_stadium};
