@@ -9,6 +9,7 @@
 
 #include "agreement.h"
 #include "bvh/bvh.h"
+#include "bvh/wide_bvh.h"
 #include "generators/generator.h"
 #include "random.h"
 #include "spec.h"
@@ -123,13 +124,13 @@ TEST_P(BvhAgreement, MatchesBruteForce) {
     const std::string options = "split=" + split + ",kernel=" + kernel + ",width=" + width;
 
     // The same kernel through brute force: only traversal can differ, and it
-    // must not. Float Moller-Trumbore may be contracted into FMAs differently
-    // where it is inlined, so it is held to the reference below instead.
+    // must not (the build forbids FMA contraction, so every kernel computes
+    // the same bits wherever it is inlined).
     const Answers& expected = brute_answers(mesh_name, kernel, rays);
     const auto reference = make_accelerator("brute:kernel=mt64", mesh);
     for (const char* robust : {"1", "0"}) {
         const auto bvh = make_accelerator("bvh:" + options + ",robust=" + robust, mesh);
-        if (kernel != "mt") expect_identical(expected, answers(*bvh, rays), rays, bvh->spec());
+        expect_identical(expected, answers(*bvh, rays), rays, bvh->spec());
         // Against the double-precision reference: only edge-grazing rays differ.
         const auto diffs = closest_disagreements(*bvh, *reference, rays);
         EXPECT_LE(diffs.size(), rays.size() / 100) << bvh->spec();
@@ -384,6 +385,59 @@ INSTANTIATE_TEST_SUITE_P(Bvh, BvhStructure,
                              std::replace(name.begin(), name.end(), '-', '_');
                              return name;
                          });
+
+TEST_P(BvhStructure, WideCollapseKeepsEveryLeafAndFillsTheNodes) {
+    const auto& [mesh_name, split] = GetParam();
+    const Mesh mesh = generate(mesh_name, 2000, 11, {});
+    const std::string spec = "bvh:split=" + split + ",leaf=3";
+    const Bvh<Watertight> binary(mesh, parse_spec(spec));
+    std::size_t binary_leaves = 0;
+    std::vector<std::uint32_t> leaf_starts;  // first triangle of each binary leaf
+    for (const BvhNode& n : binary.nodes())
+        if (n.is_leaf()) ++binary_leaves, leaf_starts.push_back(n.index);
+    std::sort(leaf_starts.begin(), leaf_starts.end());
+
+    const auto check = [&]<int W>() {
+        const WideBvh<Watertight, W> wide(mesh, parse_spec(spec + ",width=" + std::to_string(W)));
+        const auto nodes = wide.nodes();
+        ASSERT_EQ(reinterpret_cast<std::uintptr_t>(nodes.data()) % 64, 0u);
+        std::vector<std::uint32_t> wide_starts;
+        std::size_t covered = 0;
+        for (std::size_t i = 0; i < nodes.size(); ++i) {
+            int used = 0, inner = 0;
+            for (int lane = 0; lane < W; ++lane) {
+                const bool unused = !(nodes[i].boxes.bound[0][0][lane] <= nodes[i].boxes.bound[1][0][lane]);
+                if (unused) continue;
+                ++used;
+                const std::uint32_t child = nodes[i].child[lane], count = nodes[i].count[lane];
+                if (count == 0) {
+                    ++inner;
+                    ASSERT_GT(child, i) << "depth first";
+                    ASSERT_LT(child, nodes.size());
+                    continue;
+                }
+                wide_starts.push_back(child);
+                covered += count;
+                for (std::uint32_t k = 0; k < count; ++k) {
+                    const AABB tri = mesh.triangle(wide.triangles().prims()[child + k]).bounds();
+                    for (int a = 0; a < 3; ++a) {
+                        EXPECT_LE(nodes[i].boxes.bound[0][a][lane], tri.lo[a]);
+                        EXPECT_GE(nodes[i].boxes.bound[1][a][lane], tri.hi[a]);
+                    }
+                }
+            }
+            // Opening stops short of W only when no inner child is left to open.
+            EXPECT_TRUE(used == W || inner == 0) << "wide node " << i << ": " << used << " lanes, " << inner << " inner";
+        }
+        // The same leaves as the binary tree, each once.
+        std::sort(wide_starts.begin(), wide_starts.end());
+        EXPECT_EQ(wide_starts, leaf_starts);
+        EXPECT_EQ(covered, mesh.size());
+        EXPECT_EQ(wide.stats().leaves, binary_leaves);
+    };
+    check.template operator()<4>();
+    check.template operator()<8>();
+}
 
 /// Clusters of tiny triangles far apart: the median splits clusters where
 /// the SAH separates them.
