@@ -25,6 +25,10 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(RAYBENCH_NATIVE)
   add_compile_options(-march=native)
 endif()
+# The sanitizer build only runs the unit tests: -O1 with line tables keeps it
+# quick to compile on two cores (CGAL's translation unit dominates) while the
+# reports still name file and line.
+set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g1")
 if(RAYBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

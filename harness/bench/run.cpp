@@ -74,9 +74,10 @@ PreparedScene prepare(SceneCache& cache, const SceneSpec& s, std::size_t tris, d
     p.mesh = s.mesh.empty() ? cache.mesh(md, [&] { return generate(s.generator, tris, s.seed, s.set); })
                             : read_mesh(s.mesh);
     p.diagonal = p.mesh.bounds().diagonal();
-    const std::string rd = md + "|rays=" + s.rays + "|count=" + std::to_string(s.ray_count) + "|seed=" +
-                           std::to_string(s.seed);
-    p.rays = cache.rays(rd, [&] { return generate_rays(s.rays, p.mesh, s.ray_count, s.seed); });
+    std::string rd = md + "|rays=" + s.rays + "|count=" + std::to_string(s.ray_count) + "|seed=" +
+                     std::to_string(s.seed);
+    for (const auto& [k, v] : s.ray_set) rd += "|" + k + "=" + v;
+    p.rays = cache.rays(rd, [&] { return generate_rays(s.rays, p.mesh, s.ray_count, s.seed, s.ray_set); });
     // The reference is built only if one of its answers is not cached yet.
     std::unique_ptr<Accelerator> reference;
     auto ref = [&]() -> const Accelerator& {

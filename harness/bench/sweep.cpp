@@ -4,6 +4,7 @@
 
 #include <openssl/evp.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -121,7 +122,8 @@ void check_generator(const Reporter& r, const toml::table& t, const SceneSpec& s
 }
 
 SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesystem::path& folder) {
-    r.only_keys(t, {"name", "generator", "mesh", "tris", "set", "rays", "ray_count", "seed", "simplify", "needs"},
+    r.only_keys(t, {"name", "generator", "mesh", "tris", "set", "rays", "ray_set", "ray_count", "seed", "simplify",
+                    "needs"},
                 "[[scene]]");
     SceneSpec s;
     s.name = r.get<std::string>(t, "name", "a string", "");
@@ -157,13 +159,36 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
         check_generator(r, t, s);
     }
     s.rays = r.get<std::string>(t, "rays", "a string", s.rays);
-    bool known_kind = false;
+    const RayKindInfo* kind = nullptr;
     std::string kinds;
     for (const RayKindInfo& k : ray_kind_registry()) {
-        known_kind |= k.name == s.rays;
+        if (k.name == s.rays) kind = &k;
         kinds += (kinds.empty() ? "" : ", ") + k.name;
     }
-    if (!known_kind) r.fail(r.where(t, "rays"), "unknown ray kind '" + s.rays + "', expected one of " + kinds);
+    if (!kind) r.fail(r.where(t, "rays"), "unknown ray kind '" + s.rays + "', expected one of " + kinds);
+    if (const toml::node* node = t.get("ray_set")) {
+        const toml::table* table = node->as_table();
+        if (!table) r.fail(node->source(), "'ray_set' must be a table, e.g. { aim = \"features\" }");
+        for (auto&& [key, value] : *table) {
+            const std::string k(key.str());
+            const RayKindParam* param = nullptr;
+            std::string keys;
+            for (const RayKindParam& p : kind->params) {
+                if (p.key == k) param = &p;
+                keys += (keys.empty() ? "" : ", ") + p.key;
+            }
+            if (!param)
+                r.fail(key.source(), "unknown parameter '" + k + "' for ray kind '" + s.rays + "', expected " +
+                                         (keys.empty() ? "none" : "one of " + keys));
+            const auto v = value.value<std::string>();
+            if (!v || std::find(param->values.begin(), param->values.end(), *v) == param->values.end()) {
+                std::string allowed;
+                for (const std::string& a : param->values) allowed += (allowed.empty() ? "" : ", ") + a;
+                r.fail(value.source(), "'" + k + "' in 'ray_set' must be one of " + allowed);
+            }
+            s.ray_set[k] = *v;
+        }
+    }
     const std::int64_t count = r.get<std::int64_t>(t, "ray_count", "a positive integer", std::int64_t(s.ray_count));
     if (count <= 0) r.fail(r.where(t, "ray_count"), "'ray_count' must be positive");
     s.ray_count = std::size_t(count);

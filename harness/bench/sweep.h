@@ -44,6 +44,7 @@ struct SceneSpec {
     std::vector<std::size_t> tris;     ///< one entry (0) for a mesh file
     std::map<std::string, std::string> set;
     std::string rays = "random";
+    std::map<std::string, std::string> ray_set;  ///< the ray kind's parameters
     std::size_t ray_count = 100000;
     std::uint64_t seed = 1;
     /// Simplification ratios (1 = the full mesh): each ratio < 1 traces the

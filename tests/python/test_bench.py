@@ -152,6 +152,20 @@ def test_simplified_meshes_are_scored_against_the_full_mesh(cli, tmp_path):
     assert full["misses"] + full["false_hits"] + full["wrong_prim"] <= 3
 
 
+def test_accuracy_counters_see_the_leaks_of_a_kernel_that_is_not_watertight(cli, tmp_path):
+    # The closed-sphere leak scene: every ray from the centre passes exactly
+    # through a vertex or an edge midpoint, so every miss is a leak.
+    sweep = SWEEP.replace("tris = [400]", "tris = [2000]").replace('rays = "random"',
+                                                                      'rays = "inside"\nray_set = { aim = "features" }')
+    sweep = sweep.replace('queries = ["closest", "any"]', 'queries = ["closest"]').replace("ray_count = 300",
+                                                                                        "ray_count = 4000")
+    results = run_bench(cli, tmp_path, sweep)
+    rows = {b["label"]: b for b in results["benchmarks"] if b["run_type"] == "iteration"}
+    assert rows["brute:kernel=mt"]["misses"] > 0
+    assert rows["brute:kernel=wt"]["misses"] == 0 and rows["brute:kernel=wt"]["false_hits"] == 0
+    assert rows["bvh:split=sah-binned,bins=16,leaf=4,kernel=mt,robust=1,width=2"]["misses"] > 0
+
+
 def test_google_benchmark_compare_reads_two_result_files(results, tmp_path):
     compare = Path("/usr/share/benchmark/compare.py")
     if not compare.is_file():

@@ -3,6 +3,8 @@
 // and the geometry of each ray kind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -97,7 +99,18 @@ TEST(Sphere, IsAClosedOutwardOrientedManifoldOnItsRadius) {
             EXPECT_GT(signed_volume(mesh), 0.99 * ball);
         }
     }
-    for (const GeneratorInfo& g : generator_registry()) EXPECT_EQ(g.closed, g.name == "sphere") << g.name;
+}
+
+TEST(Registry, EveryGeneratorThatClaimsClosedIsAClosedOrientedManifold) {
+    for (const GeneratorInfo& g : generator_registry())
+        if (g.closed) {
+            SCOPED_TRACE(g.name);
+            expect_closed_oriented_manifold(generate(g.name, 2000, 5, {}));
+        }
+    EXPECT_TRUE(std::any_of(generator_registry().begin(), generator_registry().end(),
+                            [](const GeneratorInfo& g) { return g.name == "sphere" && g.closed; }));
+    EXPECT_TRUE(std::any_of(generator_registry().begin(), generator_registry().end(),
+                            [](const GeneratorInfo& g) { return g.name == "soup" && !g.closed; }));
 }
 
 TEST(Sphere, BumpsDisplaceRadiallyWithinTheAmplitude) {
