@@ -7,6 +7,9 @@ add_library(raybench_harness STATIC
   bench/sweep.cpp
   bench/run.cpp
   bench/merge.cpp
+  stability/cases.cpp
+  stability/run.cpp
+  stability/table.cpp
 )
 target_include_directories(raybench_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raybench_harness PUBLIC accels datasets_gen TBB::tbb nlohmann_json::nlohmann_json
@@ -29,6 +32,7 @@ add_executable(raybench
   cli/bench.cpp
   cli/advise.cpp
   cli/simplify.cpp
+  cli/stability.cpp
 )
 target_link_libraries(raybench PRIVATE raybench_harness CLI11::CLI11)
 

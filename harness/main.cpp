@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
     raybench::cli::add_merge(app);
     raybench::cli::add_advise(app);
     raybench::cli::add_simplify(app);
+    raybench::cli::add_stability(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

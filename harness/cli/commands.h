@@ -13,5 +13,6 @@ void add_bench(CLI::App& app);
 void add_merge(CLI::App& app);
 void add_advise(CLI::App& app);
 void add_simplify(CLI::App& app);
+void add_stability(CLI::App& app);
 
 }  // namespace raybench::cli

@@ -1,0 +1,120 @@
+// The stability catalogue at its small size on every default configuration:
+// nothing crashes, and the properties DESIGN.md promises hold where the
+// conventions promise them (watertight kernels do not leak on closed or
+// exactly-constructed meshes, robust traversals lose nothing brute force
+// finds, degenerate triangles and untraceable rays are never hit, interval
+// ends are included).
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "spec.h"
+#include "stability/run.h"
+
+namespace raybench {
+namespace {
+
+const StabilityReport& small_report() {
+    static const StabilityReport report = run_stability(default_stability_configurations(), CaseSize::small);
+    return report;
+}
+
+bool in_house(const std::string& configuration) {
+    const std::string name = parse_spec(configuration).name();
+    return name != "embree" && name != "cgal";
+}
+
+std::string kernel_of(const std::string& configuration) { return parse_spec(configuration).get("kernel"); }
+
+const CaseReport& case_report(const std::string& id) {
+    for (const CaseReport& c : small_report().cases)
+        if (c.info->id == id) return c;
+    throw std::runtime_error("no case " + id);
+}
+
+TEST(Stability, EveryCaseRunsOnEveryConfiguration) {
+    const StabilityReport& report = small_report();
+    ASSERT_EQ(report.cases.size(), stability_cases().size());
+    std::set<std::string> items;
+    for (const CaseReport& c : report.cases) {
+        items.insert(c.info->id.substr(0, c.info->id.find_first_of("abc")));
+        EXPECT_GT(c.rays, 0u) << c.info->id;
+        ASSERT_EQ(c.outcomes.size(), report.configurations.size());
+        for (const CaseOutcome& o : c.outcomes) {
+            EXPECT_EQ(o.error, "") << "case " << c.info->id << " on " << o.configuration;
+            EXPECT_EQ(o.rays, c.rays) << "case " << c.info->id << " on " << o.configuration;
+        }
+    }
+    EXPECT_EQ(items.size(), 14u) << "every item of the catalogue has a case";
+}
+
+TEST(Stability, TheReferenceMeetsEveryConstructedAnswer) {
+    // The catalogue's closed-form claims checked against an independent
+    // computation: the double watertight kernel hits every ray that must hit.
+    for (const CaseReport& c : small_report().cases) EXPECT_EQ(c.reference_misses, 0u) << "case " << c.info->id;
+}
+
+TEST(Stability, WatertightDoesNotLeakOnClosedAndExactCases) {
+    for (const CaseReport& c : small_report().cases) {
+        if (std::stoi(c.info->id) > 5) continue;  // items 1 to 5
+        for (const CaseOutcome& o : c.outcomes) {
+            if (!in_house(o.configuration) || kernel_of(o.configuration) != "wt") continue;
+            EXPECT_EQ(o.misses, 0u) << "case " << c.info->id << " on " << o.configuration;
+            EXPECT_EQ(o.hits, o.rays) << "case " << c.info->id << " on " << o.configuration;
+        }
+    }
+}
+
+TEST(Stability, RobustTraversalsLoseNoHitOfBruteForce) {
+    // Asserted for the kernels whose hits lie on the triangle (watertight,
+    // double): a traversal that visits every cell the ray crosses must then
+    // find them. Moller-Trumbore in float can report a hit a rounding outside
+    // its triangle, in a cell the triangle does not overlap, and plain float
+    // slabs (bvh robust=0) may cull a box the ray grazes: both are reported.
+    for (const CaseReport& c : small_report().cases)
+        for (const CaseOutcome& o : c.outcomes) {
+            if (!o.traversal_misses) continue;  // brute force itself, Embree, CGAL
+            const Spec spec = parse_spec(o.configuration);
+            if (spec.kernel() == KernelKind::mt || (spec.name() == "bvh" && spec.get("robust") == "0")) {
+                if (*o.traversal_misses)
+                    RecordProperty("traversal_misses_case_" + c.info->id + "_" + o.configuration,
+                                   int(*o.traversal_misses));
+                continue;
+            }
+            EXPECT_EQ(*o.traversal_misses, 0u) << "case " << c.info->id << " on " << o.configuration;
+        }
+}
+
+TEST(Stability, ZeroAreaTrianglesAndUntraceableRaysAreNeverHit) {
+    for (const std::string id : {"12", "13"})
+        for (const CaseOutcome& o : case_report(id).outcomes)
+            EXPECT_EQ(o.hits, 0u) << "case " << id << " on " << o.configuration;
+    const CaseReport& degenerate = case_report("12");
+    EXPECT_EQ(degenerate.degenerate_triangles, degenerate.triangles);
+    for (const CaseOutcome& o : degenerate.outcomes)
+        if (in_house(o.configuration)) {
+            EXPECT_EQ(o.degenerate_triangles, degenerate.triangles) << o.configuration;
+        }
+}
+
+TEST(Stability, UntraceableRaysDoNotStall) {
+    for (const CaseOutcome& o : case_report("13").outcomes)
+        EXPECT_LT(o.trace_seconds, 0.5) << o.configuration;  // each ray is rejected before any traversal
+}
+
+TEST(Stability, BothIntervalEndsAreIncludedByEveryInHouseStructure) {
+    const CaseReport& ends = case_report("14");
+    for (const CaseOutcome& o : ends.outcomes) {
+        if (!in_house(o.configuration)) continue;
+        EXPECT_EQ(o.misses, 0u) << o.configuration;
+        EXPECT_EQ(o.false_hits, 0u) << o.configuration;
+    }
+}
+
+TEST(Stability, UnknownCasesAndSpecsAreRefusedBeforeAnyWork) {
+    EXPECT_THROW(run_stability({"bvh:split=nope"}, CaseSize::small), SpecError);
+    EXPECT_THROW(run_stability({"brute"}, CaseSize::small, {"99"}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace raybench
