@@ -51,6 +51,16 @@ struct SlabRay {
     }
 };
 
+/// The `side` (0 = lo, 1 = hi) plane of `axis`. A node's lanes are read by
+/// index, from memory, with no branch; a single box lives in registers
+/// (box_lanes), where an index would force it through the stack, so it is
+/// selected instead.
+template <int W>
+[[gnu::always_inline]] inline Lanes<W> plane(const BoxLanes<W>& box, int side, int axis) {
+    if constexpr (W == 1) return side ? box.bound[1][axis] : box.bound[0][axis];
+    return box.bound[side][axis];
+}
+
 /// Entry distances into each box in `tnear`, and per lane whether
 /// [tnear, tfar] meets [tmin, tmax]. With `Robust`, tfar is scaled by
 /// 1 + 2 gamma(3) (Ize 2013), exactly as in slab_intersect<true>.
@@ -59,8 +69,8 @@ template <bool Robust, int W>
                                              Lanes<W>& tnear) {
     Lanes<W> t0 = tmin, t1 = tmax;
     for (int a = 0; a < 3; ++a) {
-        const Lanes<W> tn = (box.bound[r.negative[a]][a] - r.org[a]) * r.inv_dir[a];
-        Lanes<W> tf = (box.bound[1 - r.negative[a]][a] - r.org[a]) * r.inv_dir[a];
+        const Lanes<W> tn = (plane(box, r.negative[a], a) - r.org[a]) * r.inv_dir[a];
+        Lanes<W> tf = (plane(box, 1 - r.negative[a], a) - r.org[a]) * r.inv_dir[a];
         if constexpr (Robust) tf = tf * (1 + 2 * gamma_bound(3));
         t0 = tn > t0 ? tn : t0;  // NaN-ignoring max and min, as in aabb.h
         t1 = tf < t1 ? tf : t1;
