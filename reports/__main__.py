@@ -12,7 +12,7 @@ from .load import ResultsError
 def cmd_build(args):
     from .html import build_report
 
-    out = build_report(args.results, args.out, args.history)
+    out = build_report(args.results, args.out, args.history, args.stability)
     print(f"report written to {out / 'index.html'}")
     return 0
 
@@ -66,6 +66,7 @@ def parser():
     b.add_argument("results", nargs="+", help="result files of raybench bench")
     b.add_argument("--out", required=True, help="report folder (replaced as a whole when done)")
     b.add_argument("--history", help="history database: adds history.html")
+    b.add_argument("--stability", help="JSON of `raybench stability --out`: adds stability.html")
     b.set_defaults(run=cmd_build)
 
     def tests(sp):

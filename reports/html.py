@@ -154,11 +154,13 @@ def family_key(families):
                    for f in sorted(families))
 
 
-def index_page(results, benchmarks, sections, has_history):
+def index_page(results, benchmarks, sections, has_history, has_stability=False):
     nav = "".join(f"<a href=\"#{sid}\">{e(title)}</a>" for sid, title, _ in sections)
     nav += "<a href=\"#benchmarks\">All benchmarks</a>"
     if has_history:
         nav += "<a href=\"history.html\">History</a>"
+    if has_stability:
+        nav += "<a href=\"stability.html\">Numerical stability</a>"
     body = [
         "<h1>raybench report</h1>",
         f"<p>{len(benchmarks)} benchmarks from {len(results)} result file{'s' if len(results) != 1 else ''}. "
@@ -184,20 +186,24 @@ def replace_dir(built: Path, out: Path):
         shutil.rmtree(old)
 
 
-def build_report(result_paths, out, history_db=None):
+def build_report(result_paths, out, history_db=None, stability=None):
     out = Path(out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
     try:
         results, benchmarks = load_all(result_paths)
         palette = Palette(b.spec for b in benchmarks)
+        if stability is not None:  # before the plots: a bad file fails fast
+            from .stability import write_stability_page
+
+            write_stability_page(stability, tmp)
         sections = plot_sections(benchmarks, palette, tmp)
         if history_db is not None:
             from .history import history_page  # sqlite only when asked for
 
             (tmp / "history.html").write_text(history_page(history_db, tmp), encoding="utf-8")
-        (tmp / "index.html").write_text(index_page(results, benchmarks, sections, history_db is not None),
-                                        encoding="utf-8")
+        (tmp / "index.html").write_text(index_page(results, benchmarks, sections, history_db is not None,
+                                                   stability is not None), encoding="utf-8")
         os.chmod(tmp, 0o755)  # mkdtemp makes it private
         replace_dir(tmp, out)
     except BaseException:
