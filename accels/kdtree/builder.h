@@ -41,8 +41,8 @@ private:
             throw std::length_error(std::string("kd-tree: too many ") + what + " for the 8-byte node layout");
         return std::uint32_t(n);
     }
-    std::vector<KdNode> nodes_;
-    std::vector<std::uint32_t> prims_;
+    HugeVector<KdNode> nodes_;
+    HugeVector<std::uint32_t> prims_;
 };
 
 /// The depth bound: the parameter, or 8 + 1.3 log2(N) (Wald & Havran 2006,

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bvh/huge_page_allocator.h"
 #include "core/aabb.h"
 #include "core/mesh.h"
 #include "core/stats.h"
@@ -64,10 +65,11 @@ KdBuildParams kdtree_build_params(const Spec& spec);
 
 /// A built tree: nodes in depth-first order (root first) and, for each leaf,
 /// a contiguous run of mesh triangle indices in `prims` (a triangle straddling
-/// a split appears in several leaves).
+/// a split appears in several leaves). Huge pages: a traversal touches both
+/// arrays at random.
 struct KdTreeData {
-    std::vector<KdNode> nodes;
-    std::vector<std::uint32_t> prims;
+    HugeVector<KdNode> nodes;
+    HugeVector<std::uint32_t> prims;
     AABB bounds;  ///< of the hittable triangles: the root cell
     BuildStats stats;
 };
@@ -80,8 +82,9 @@ class KdTree {
 public:
     KdTree(const Mesh& mesh, const Spec& spec) : KdTree(mesh, kdtree_build_params(spec)) {}
     KdTree(const Mesh& mesh, const KdBuildParams& params) : data_(build_kdtree(mesh, params)) {
-        tris_.reserve(data_.prims.size());
-        for (std::uint32_t p : data_.prims) tris_.push_back(mesh.triangle(p));
+        tris_.reserve(mesh.size());
+        for (std::size_t i = 0; i < mesh.size(); ++i) tris_.push_back(mesh.triangle(i));
+        data_.stats.geometry_bytes = tris_.size() * sizeof(Triangle);
     }
 
     template <class Count>
@@ -89,7 +92,7 @@ public:
         const typename Kernel::RayData kray = Kernel::prepare(ray);
         Hit best;
         best.t = ray.tmax;
-        traverse(ray, best.t, count, [&](TriangleRange range) {
+        traverse(ray, best.t, count, [&](IndexedTriangles range) {
             closest_in<Kernel>(kray, range, ray.tmin, best, count);
             return false;
         });
@@ -101,7 +104,7 @@ public:
     bool any(const Ray& ray, Count& count) const {
         const typename Kernel::RayData kray = Kernel::prepare(ray);
         bool hit = false;
-        traverse(ray, ray.tmax, count, [&](TriangleRange range) {
+        traverse(ray, ray.tmax, count, [&](IndexedTriangles range) {
             return hit = any_in<Kernel>(kray, range, ray.tmin, ray.tmax, count);
         });
         return hit;
@@ -155,14 +158,15 @@ private:
                     } else if (t_split < tmin) {
                         index = second;
                     } else {
+                        // The far cell's node is needed after the near subtree: fetch it now.
+                        __builtin_prefetch(&data_.nodes[second]);
                         stack[top++] = {second, max_ignoring_nan(tmin, t_split), tmax};
                         tmax = min_ignoring_nan(tmax, t_split);
                         index = first;
                     }
                     continue;
                 }
-                const TriangleRange range{tris_.data() + node.offset(), data_.prims.data() + node.offset(),
-                                          node.count()};
+                const IndexedTriangles range{tris_.data(), data_.prims.data() + node.offset(), node.count()};
                 if (leaf(range)) return;
             }
             if (top == 0) return;
@@ -174,7 +178,7 @@ private:
     }
 
     KdTreeData data_;
-    std::vector<Triangle> tris_;  ///< data_.prims' triangles, in leaf order
+    HugeVector<Triangle> tris_;  ///< in mesh order: each stored once, however many leaves refer to it
 };
 
 }  // namespace raybench

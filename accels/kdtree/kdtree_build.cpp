@@ -70,7 +70,6 @@ KdTreeData build_kdtree(const Mesh& mesh, const KdBuildParams& params) {
     BuildStats& s = tree.stats;
     s.nodes = tree.nodes.size();
     s.memory_bytes = tree.nodes.size() * sizeof(KdNode) + tree.prims.size() * sizeof(std::uint32_t);
-    s.geometry_bytes = tree.prims.size() * sizeof(Triangle);
     s.degenerate_triangles = mesh.degenerate_count();
     StatsWalk walk{tree, params, s};
     walk.visit(0, tree.bounds, 0);

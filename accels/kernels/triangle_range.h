@@ -1,6 +1,7 @@
 #pragma once
-// Testing a contiguous run of triangles against one ray: the leaf loop that
-// brute force, grid cells, kd-tree and BVH leaves all share.
+// Testing a run of triangles against one ray: the leaf loop that brute force,
+// grid cells, kd-tree and BVH leaves all share, over triangles stored in
+// visiting order or over indices into one array in mesh order.
 #include <cstdint>
 
 #include "core/hit.h"
@@ -15,19 +16,34 @@ struct TriangleRange {
     const Triangle* tris;
     const std::uint32_t* prims;
     std::uint32_t count;
+
+    const Triangle& triangle(std::uint32_t i) const { return tris[i]; }
+    std::uint32_t prim(std::uint32_t i) const { return prims[i]; }
+};
+
+/// Mesh indices into one array of the mesh's triangles: a structure that
+/// refers to a triangle from several cells then stores it once.
+struct IndexedTriangles {
+    const Triangle* mesh_tris;  ///< by mesh index
+    const std::uint32_t* prims;
+    std::uint32_t count;
+
+    const Triangle& triangle(std::uint32_t i) const { return mesh_tris[prims[i]]; }
+    std::uint32_t prim(std::uint32_t i) const { return prims[i]; }
 };
 
 /// Updates `best` with any hit in [tmin, best.t] that is closer by
-/// `is_closer`; returns whether it did.
-template <class Kernel, class Count>
-inline bool closest_in(const typename Kernel::RayData& ray, TriangleRange range, float tmin, Hit& best, Count& count) {
+/// `is_closer`; returns whether it did. `Range` is TriangleRange or
+/// IndexedTriangles.
+template <class Kernel, class Range, class Count>
+inline bool closest_in(const typename Kernel::RayData& ray, const Range& range, float tmin, Hit& best, Count& count) {
     bool found = false;
     for (std::uint32_t i = 0; i < range.count; ++i) {
         count.triangle();
         TriangleHit h;
-        if (Kernel::intersect(ray, range.tris[i], tmin, best.t, h) &&
-            is_closer(h.t, std::int32_t(range.prims[i]), best)) {
-            best = {h.t, std::int32_t(range.prims[i]), h.u, h.v};
+        if (Kernel::intersect(ray, range.triangle(i), tmin, best.t, h) &&
+            is_closer(h.t, std::int32_t(range.prim(i)), best)) {
+            best = {h.t, std::int32_t(range.prim(i)), h.u, h.v};
             found = true;
         }
     }
@@ -35,12 +51,12 @@ inline bool closest_in(const typename Kernel::RayData& ray, TriangleRange range,
 }
 
 /// Whether any triangle of the run is hit in [tmin, tmax].
-template <class Kernel, class Count>
-inline bool any_in(const typename Kernel::RayData& ray, TriangleRange range, float tmin, float tmax, Count& count) {
+template <class Kernel, class Range, class Count>
+inline bool any_in(const typename Kernel::RayData& ray, const Range& range, float tmin, float tmax, Count& count) {
     for (std::uint32_t i = 0; i < range.count; ++i) {
         count.triangle();
         TriangleHit h;
-        if (Kernel::intersect(ray, range.tris[i], tmin, tmax, h)) return true;
+        if (Kernel::intersect(ray, range.triangle(i), tmin, tmax, h)) return true;
     }
     return false;
 }
