@@ -72,7 +72,9 @@ TEST_P(EveryAccelerator, BothEndsOfTheIntervalAreIncluded) {
         const Hit h = closest(quad, r);
         EXPECT_EQ(h.found(), expected) << tmin << " " << tmax;
         EXPECT_EQ(any(quad, r), expected) << tmin << " " << tmax;
-        if (expected) EXPECT_FLOAT_EQ(h.t, 1.0f);
+        if (expected) {
+            EXPECT_FLOAT_EQ(h.t, 1.0f);
+        }
     }
 }
 
