@@ -98,3 +98,24 @@ def test_bad_input_leaves_existing_output_untouched(cli, case, tmp_path):
     assert sorted(p.name for p in outputs.iterdir()) == sorted(output_names(case))
     for name in output_names(case):
         assert (outputs / name).read_text() == "earlier result\n", f"{name} was modified"
+
+
+def test_output_to_a_fifo_is_written_in_place(cli, tmp_path):
+    """A special file (here a FIFO, like /dev/null) is written, not replaced by
+    a renamed temporary file."""
+    import os
+    import stat
+    import threading
+
+    mesh, rays, fifo = tmp_path / "m.ply", tmp_path / "r.csv", tmp_path / "hits.fifo"
+    cli("gen", "sphere", "--tris", "200", "--out", mesh)
+    cli("rays", "random", "--mesh", mesh, "--count", "10", "--out", rays)
+    os.mkfifo(fifo)
+    received = []
+    reader = threading.Thread(target=lambda: received.append(open(fifo).read()))
+    reader.start()
+    cli("trace", "--mesh", mesh, "--rays", rays, "--accel", "brute", "--out", fifo)
+    reader.join(timeout=30)
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+    assert received and received[0].startswith("ray,hit,t,prim,u,v\n") and received[0].count("\n") == 11
+    assert [p.name for p in tmp_path.iterdir() if ".tmp" in p.name] == []
