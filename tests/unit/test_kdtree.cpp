@@ -175,6 +175,63 @@ TEST(KdTree, MedianAndMedianOfMediansBuildIdenticalTrees) {
     }
 }
 
+/// Mesh with the flat square defined below (planar events on z).
+Mesh flat_grid();
+
+/// The SAH cost of splitting `cell` at `pos` on `axis`, counted by brute force
+/// over the triangles' bounds (at the root a triangle's part in the cell is
+/// the whole triangle), in double precision: Wald & Havran's equation 5 with
+/// the triangles lying in the plane on the cheaper side.
+double brute_force_split_cost(std::span<const AABB> boxes, const AABB& cell, int axis, float pos,
+                              const KdBuildParams& p) {
+    std::size_t left = 0, right = 0, in_plane = 0;
+    for (const AABB& b : boxes) {
+        if (b.lo[axis] == pos && b.hi[axis] == pos) {
+            ++in_plane;
+            continue;
+        }
+        left += b.lo[axis] < pos;
+        right += b.hi[axis] > pos;
+    }
+    const auto half_area = [](Vec3d e) { return e.x * e.y + e.y * e.z + e.z * e.x; };
+    Vec3d below = Vec3d(cell.extent()), above = below;
+    below[axis] = double(pos) - double(cell.lo[axis]);
+    above[axis] = double(cell.hi[axis]) - double(pos);
+    const double area = half_area(Vec3d(cell.extent()));
+    const auto cost = [&](std::size_t nl, std::size_t nr) {
+        const double c = p.traversal_cost + p.intersection_cost * (half_area(below) / area * double(nl) +
+                                                                   half_area(above) / area * double(nr));
+        return nl == 0 || nr == 0 ? p.empty_factor * c : c;
+    };
+    return std::min(cost(left + in_plane, right), cost(left, right + in_plane));
+}
+
+TEST(KdTree, SahRootSplitIsTheCheapestCandidatePlane) {
+    std::vector<NamedMesh> meshes = test_meshes();
+    meshes.push_back({"flat", flat_grid()});
+    meshes.push_back({"city", generate("city", 1000, 6, {})});  // axis-aligned faces: planar events inside the cell
+    for (const NamedMesh& m : meshes) {
+        for (const char* costs : {"", ",ct=1,ci=1", ",empty=1"}) {
+            SCOPED_TRACE(m.name + costs);
+            const KdBuildParams params = kdtree_build_params(parse_spec(std::string("kdtree:split=sah") + costs));
+            const KdTreeData tree = build_kdtree(m.mesh, params);
+            const KdNode root = tree.nodes[0];
+            ASSERT_FALSE(root.is_leaf());
+            std::vector<AABB> boxes;
+            for (std::uint32_t t : m.mesh.hittable_triangles()) boxes.push_back(m.mesh.triangle(t).bounds());
+            double cheapest = INFINITY;
+            for (int axis = 0; axis < 3; ++axis)
+                for (const AABB& b : boxes)
+                    for (float pos : {b.lo[axis], b.hi[axis]})
+                        if (pos > tree.bounds.lo[axis] && pos < tree.bounds.hi[axis])
+                            cheapest = std::min(cheapest, brute_force_split_cost(boxes, tree.bounds, axis, pos, params));
+            const double chosen = brute_force_split_cost(boxes, tree.bounds, root.axis(), root.split(), params);
+            EXPECT_LE(chosen, cheapest * (1 + 1e-6)) << "axis " << root.axis() << " at " << root.split();
+            EXPECT_LT(cheapest, params.intersection_cost * double(boxes.size()));  // so the root was split
+        }
+    }
+}
+
 // --- median of medians -------------------------------------------------------
 
 void check_selection(std::vector<int> values, const char* what) {
