@@ -121,9 +121,19 @@ void check_generator(const Reporter& r, const toml::table& t, const SceneSpec& s
     }
 }
 
+void check_specs(const Reporter& r, const toml::table& t, const std::vector<std::string>& specs) {
+    for (const std::string& spec : specs) {
+        try {
+            parse_spec(spec);
+        } catch (const SpecError& e) {
+            r.fail(r.where(t, "accels"), std::string("accels: ") + e.what());
+        }
+    }
+}
+
 SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesystem::path& folder) {
     r.only_keys(t, {"name", "generator", "mesh", "tris", "set", "rays", "ray_set", "ray_count", "seed", "simplify",
-                    "needs"},
+                    "needs", "accels"},
                 "[[scene]]");
     SceneSpec s;
     s.name = r.get<std::string>(t, "name", "a string", "");
@@ -195,6 +205,8 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
     const std::int64_t seed = r.get<std::int64_t>(t, "seed", "a non-negative integer", 1);
     if (seed < 0) r.fail(r.where(t, "seed"), "'seed' must be non-negative");
     s.seed = std::uint64_t(seed);
+    s.accels = r.list<std::string>(t, "accels", "a spec string", {});
+    check_specs(r, t, s.accels);
     s.simplify = r.list<double>(t, "simplify", "a ratio in (0, 1]", {1.0});
     for (double ratio : s.simplify)
         if (!(ratio > 0 && ratio <= 1)) r.fail(r.where(t, "simplify"), "'simplify' ratios must be in (0, 1]");
@@ -277,13 +289,7 @@ Sweep load_sweep(const std::string& path) {
     r.only_keys(*run, {"accels", "queries", "threads", "repetitions", "build_repetitions", "min_time"}, "[run]");
     sweep.accels = r.list<std::string>(*run, "accels", "a spec string", {});
     if (sweep.accels.empty()) r.fail(run->source(), "[run] needs 'accels'");
-    for (const std::string& spec : sweep.accels) {
-        try {
-            parse_spec(spec);
-        } catch (const SpecError& e) {
-            r.fail(r.where(*run, "accels"), std::string("accels: ") + e.what());
-        }
-    }
+    check_specs(r, *run, sweep.accels);
     sweep.queries.clear();
     for (const std::string& q : r.list<std::string>(*run, "queries", "\"closest\" or \"any\"", {"closest"})) {
         if (q != "closest" && q != "any")
@@ -326,7 +332,7 @@ std::vector<BenchCase> expand(const Sweep& sweep) {
     for (const SceneSpec& scene : sweep.scenes)
         for (std::size_t tris : scene.tris)
             for (double ratio : scene.simplify)
-                for (const std::string& accel : sweep.accels)
+                for (const std::string& accel : scene.accels.empty() ? sweep.accels : scene.accels)
                     for (Query q : sweep.queries)
                         for (int t : sweep.threads) cases.push_back({&scene, tris, ratio, accel, q, t});
     return cases;

@@ -51,6 +51,8 @@ struct SceneSpec {
     /// same rays through the decimated mesh, scored against the full one.
     std::vector<double> simplify = {1.0};
     SceneNeeds needs;
+    /// Replaces the run's `accels` for this scene when not empty.
+    std::vector<std::string> accels;
 };
 
 struct Sweep {

@@ -135,6 +135,20 @@ needs = { max_error = 1e-3 }
     EXPECT_NE(error_of(run + scene + "needs = 3\n").find("'needs' must be a table"), std::string::npos);
 }
 
+TEST_F(SweepFile, AScenesOwnAccelsReplaceTheRunsList) {
+    const Sweep sweep = load_sweep(write(good_run + R"(
+[[scene]]
+name = "only-brute"
+generator = "sphere"
+accels = ["brute:kernel=wt"]
+)"));
+    const auto cases = expand(sweep);
+    ASSERT_EQ(cases.size(), 1u * 2 * 2);
+    for (const BenchCase& c : cases) EXPECT_EQ(c.accel, "brute:kernel=wt");
+    const std::string e = error_of(good_run + "[[scene]]\nname = \"s\"\ngenerator = \"sphere\"\naccels = [\"x\"]\n");
+    EXPECT_NE(e.find("sweep.toml:9: accels: unknown accelerator 'x'"), std::string::npos) << e;
+}
+
 TEST_F(SweepFile, ShardsAreDisjointAndCoverTheSweep) {
     const Sweep sweep = load_sweep(write(good_run + two_scenes));
     const auto all = expand(sweep);
