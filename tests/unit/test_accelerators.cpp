@@ -26,6 +26,11 @@ std::vector<std::string> registered_names() {
 /// limitations of the external engines).
 bool breaks_ties_by_index(const std::string& name) { return name != "embree" && name != "cgal"; }
 
+/// Embree's fast (non-robust) triangle test rejects a hit at exactly tnear;
+/// its robust mode, like every other structure, includes both ends. The
+/// stability catalogue (case 14) measures it; here it is the one exception.
+bool includes_tmin(const std::string& spec) { return spec != "embree"; }
+
 class EveryAccelerator : public ::testing::TestWithParam<std::string> {
 protected:
     Hit closest(const Mesh& mesh, const Ray& r) const {
@@ -68,6 +73,7 @@ TEST_P(EveryAccelerator, BothEndsOfTheIntervalAreIncluded) {
     // The quad lies at z = 0; from z = 1 straight down the hit is at t = 1.
     for (auto [tmin, tmax, expected] : {std::tuple{0.0f, 1.0f, true}, {1.0f, INFINITY, true}, {1.0f, 1.0f, true},
                                         {0.0f, 0.999f, false}, {1.001f, INFINITY, false}, {-0.0f, INFINITY, true}}) {
+        if (tmin == 1.0f && !includes_tmin(GetParam())) continue;
         const Ray r{{0.3f, 0.6f, 1}, {0, 0, -1}, tmin, tmax};
         const Hit h = closest(quad, r);
         EXPECT_EQ(h.found(), expected) << tmin << " " << tmax;
@@ -96,6 +102,15 @@ TEST_P(EveryAccelerator, TiesGoToTheLowerPrimitiveIndex) {
     const Mesh dup({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}, {1, 2, 0}, {0, 1, 2}});
     EXPECT_EQ(closest(dup, Ray{{0.2f, 0.2f, 1}, {0, 0, -1}}).prim, 0);
     EXPECT_EQ(closest(quad, Ray{{0.5f, 0.5f, 1}, {0, 0, -1}}).prim, 0);
+}
+
+TEST(Embree, RobustModeIncludesTmin) {
+    // The exception above is Embree's fast mode only.
+    const auto accel = make_accelerator("embree:robust=1", quad);
+    const Ray r{{0.3f, 0.6f, 1}, {0, 0, -1}, 1.0f, INFINITY};
+    Hit h;
+    accel->intersect(std::span(&r, 1), std::span(&h, 1));
+    EXPECT_TRUE(h.found());
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryAccelerator, ::testing::ValuesIn(registered_names()),
