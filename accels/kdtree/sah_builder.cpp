@@ -94,6 +94,8 @@ AABB clipped_bounds(const Triangle& tri, const AABB& cell) {
     for (int a = 0; a < 3 && n > 0; ++a) {
         for (int side = 0; side < 2 && n > 0; ++side) {
             const double plane = side == 0 ? cell.lo[a] : cell.hi[a];
+            // A plane the whole triangle is inside leaves the polygon as it is.
+            if (side == 0 ? b.lo[a] >= cell.lo[a] : b.hi[a] <= cell.hi[a]) continue;
             const auto in = [&](const Vec3d& p) { return side == 0 ? p[a] >= plane : p[a] <= plane; };
             int m = 0;
             for (int i = 0; i < n; ++i) {
@@ -185,13 +187,11 @@ private:
             for (std::size_t i = 0; i < e.size();) {
                 const std::uint32_t key = e[i].position_key();
                 const float pos = e[i].pos();
-                std::size_t ending = 0, planar = 0, starting = 0;
-                const auto at = [&](EventType type) {
-                    return i < e.size() && e[i].position_key() == key && e[i].type() == type;
-                };
-                for (; at(EventType::end); ++i) ++ending;
-                for (; at(EventType::planar); ++i) ++planar;
-                for (; at(EventType::start); ++i) ++starting;
+                std::size_t by_type[3] = {0, 0, 0};
+                for (; i < e.size() && e[i].position_key() == key; ++i) ++by_type[std::size_t(e[i].type())];
+                const std::size_t ending = by_type[std::size_t(EventType::end)];
+                const std::size_t planar = by_type[std::size_t(EventType::planar)];
+                const std::size_t starting = by_type[std::size_t(EventType::start)];
                 n_right -= planar + ending;
                 if (pos > cell.lo[axis] && pos < cell.hi[axis]) {
                     AABB left = cell, right = cell;
