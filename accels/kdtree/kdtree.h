@@ -158,8 +158,6 @@ private:
                     } else if (t_split < tmin) {
                         index = second;
                     } else {
-                        // The far cell's node is needed after the near subtree: fetch it now.
-                        __builtin_prefetch(&data_.nodes[second]);
                         stack[top++] = {second, max_ignoring_nan(tmin, t_split), tmax};
                         tmax = min_ignoring_nan(tmax, t_split);
                         index = first;
