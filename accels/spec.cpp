@@ -1,17 +1,13 @@
 #include "spec.h"
 
+#include "core/text.h"
+
 #include <charconv>
 #include <cmath>
 #include <sstream>
 
 namespace raybench {
 namespace {
-
-std::string join(const std::vector<std::string>& items) {
-    std::string out;
-    for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
-    return out;
-}
 
 const AcceleratorInfo& find_info(const std::string& name) {
     std::vector<std::string> known;

@@ -23,33 +23,39 @@ void check_sizes(std::size_t a, std::size_t b, const char* what) {
     if (a != b) throw std::invalid_argument(std::string(what) + ": different ray counts");
 }
 
+/// The counts every comparison of closest hits shares (rays, reference hits,
+/// misses, false hits); `both_hit(i)` handles the rays both answers hit.
+template <class BothHit>
+AccuracyMetrics compare_hits(std::span<const Hit> reference, std::span<const Hit> candidate, BothHit&& both_hit) {
+    AccuracyMetrics m;
+    m.rays = reference.size();
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+        const bool r = reference[i].found(), c = candidate[i].found();
+        m.reference_hits += r;
+        if (r != c)
+            (r ? m.misses : m.false_hits)++;
+        else if (r)
+            both_hit(i, m);
+    }
+    return m;
+}
+
 }  // namespace
 
 AccuracyMetrics compare_closest(std::span<const Hit> reference, std::span<const Hit> candidate,
                                 double rel_t_tolerance) {
     check_sizes(reference.size(), candidate.size(), "compare_closest");
-    AccuracyMetrics m;
-    m.rays = reference.size();
     std::vector<double> errors;
-    for (std::size_t i = 0; i < reference.size(); ++i) {
-        const Hit& r = reference[i];
-        const Hit& c = candidate[i];
-        m.reference_hits += r.found();
-        if (r.found() != c.found()) {
-            (r.found() ? m.misses : m.false_hits)++;
-            continue;
-        }
-        if (!r.found()) continue;
+    AccuracyMetrics m = compare_hits(reference, candidate, [&](std::size_t i, AccuracyMetrics& counts) {
+        const Hit &r = reference[i], &c = candidate[i];
         // Relative to |t|; a t of exactly 0 (a ray starting on the surface)
         // must not divide by zero.
-        const double scale = std::max(std::abs(double(r.t)), 1e-30);
-        const double error = std::abs(double(c.t) - double(r.t)) / scale;
-        if (c.prim != r.prim && error > rel_t_tolerance) {
-            ++m.wrong_prim;
-            continue;
-        }
-        errors.push_back(error);
-    }
+        const double error = std::abs(double(c.t) - double(r.t)) / std::max(std::abs(double(r.t)), 1e-30);
+        if (c.prim != r.prim && error > rel_t_tolerance)
+            ++counts.wrong_prim;
+        else
+            errors.push_back(error);
+    });
     std::tie(m.p99_rel_t_error, m.max_rel_t_error) = p99_and_max(errors);
     return m;
 }
@@ -58,21 +64,12 @@ AccuracyMetrics compare_simplified(std::span<const Hit> reference, std::span<con
                                    std::span<const Ray> rays, double scene_diagonal) {
     check_sizes(reference.size(), candidate.size(), "compare_simplified");
     check_sizes(reference.size(), rays.size(), "compare_simplified");
-    AccuracyMetrics m;
-    m.rays = reference.size();
     std::vector<double> distances;
-    for (std::size_t i = 0; i < reference.size(); ++i) {
-        const Hit& r = reference[i];
-        const Hit& c = candidate[i];
-        m.reference_hits += r.found();
-        if (r.found() != c.found()) {
-            (r.found() ? m.misses : m.false_hits)++;
-        } else if (r.found()) {
-            // Both points lie on the same ray, so their distance is |dt| |d|.
-            const double d = std::abs(double(c.t) - double(r.t)) * length(Vec3d(rays[i].dir));
-            distances.push_back(scene_diagonal > 0 ? d / scene_diagonal : d);
-        }
-    }
+    AccuracyMetrics m = compare_hits(reference, candidate, [&](std::size_t i, AccuracyMetrics&) {
+        // Both points lie on the same ray, so their distance is |dt| |d|.
+        const double d = std::abs(double(candidate[i].t) - double(reference[i].t)) * length(Vec3d(rays[i].dir));
+        distances.push_back(scene_diagonal > 0 ? d / scene_diagonal : d);
+    });
     std::tie(m.p99_hit_distance, m.max_hit_distance) = p99_and_max(distances);
     return m;
 }

@@ -3,14 +3,10 @@
 
 #include "rays/kinds.h"
 
+#include "core/text.h"
+
 namespace raybench {
 namespace {
-
-std::string join(const std::vector<std::string>& items) {
-    std::string out;
-    for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
-    return out;
-}
 
 /// `given` checked against the kind's schema, with every default filled in.
 RayKindParams resolve_params(const RayKindInfo& info, const std::map<std::string, std::string>& given) {

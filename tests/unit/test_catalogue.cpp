@@ -4,6 +4,8 @@
 // closeness to the original surface.
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -20,6 +22,8 @@ namespace raybench {
 namespace {
 
 using Params = std::map<std::string, std::string>;
+using testing::error_of;
+using testing::same_mesh;
 
 const std::vector<std::string> catalogue = {"torus", "teapot-stadium", "clusters", "slivers", "city",
                                             "menger", "fan",            "plane",    "coplanar"};
@@ -29,18 +33,7 @@ Vec3d normal_of(const Mesh& mesh, std::size_t i) {
     const TriangleIndices& t = mesh.indices()[i];
     return cross(at(mesh, t[1]) - at(mesh, t[0]), at(mesh, t[2]) - at(mesh, t[0]));
 }
-bool same_mesh(const Mesh& a, const Mesh& b) { return a.vertices() == b.vertices() && a.indices() == b.indices(); }
 
-template <class Error, class F>
-std::string error_of(F&& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "expected an exception";
-    return {};
-}
 
 using Edge = std::pair<std::uint32_t, std::uint32_t>;
 

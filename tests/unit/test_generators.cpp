@@ -3,6 +3,8 @@
 // and the geometry of each ray kind.
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 #include <algorithm>
 
 #include <cmath>
@@ -18,6 +20,8 @@ namespace raybench {
 namespace {
 
 using Params = std::map<std::string, std::string>;
+using testing::error_of;
+using testing::same_mesh;
 
 std::vector<std::string> generator_names() {
     std::vector<std::string> names;
@@ -28,21 +32,9 @@ std::vector<std::string> generator_names() {
 // Parameters that make every generator depend on its seed.
 Params seeded_params(const std::string& name) { return name == "sphere" ? Params{{"bumps", "0.2"}} : Params{}; }
 
-bool same_mesh(const Mesh& a, const Mesh& b) { return a.vertices() == b.vertices() && a.indices() == b.indices(); }
 
 Vec3d to_double(const Vec3f& v) { return Vec3d(v); }
 
-// The message of the `Error` that `f` must throw.
-template <class Error, class F>
-std::string error_of(F&& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "expected an exception";
-    return {};
-}
 
 TEST(Generators, ReachTheRequestedCountWithinTenPercent) {
     for (const std::string& name : generator_names())
