@@ -26,12 +26,6 @@ add_library(datasets_gen STATIC
   rays/edges.cpp
   rays/grazing.cpp
   rays/axis.cpp
-  rays/surface_points.cpp
-  rays/diffuse.cpp
-  rays/shadow.cpp
-  rays/edges.cpp
-  rays/grazing.cpp
-  rays/axis.cpp
 )
 target_include_directories(datasets_gen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(datasets_gen PUBLIC accels PRIVATE OpenMeshCore OpenMeshTools)
