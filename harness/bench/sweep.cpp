@@ -159,7 +159,8 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
             if (!table) r.fail(set->source(), "'set' must be a table of numbers, e.g. { bumps = 0.05 }");
             for (auto&& [key, value] : *table) {
                 auto x = value.value<double>();
-                if (!x) r.fail(value.source(), "'" + std::string(key.str()) + "' in 'set' must be a number");
+                // Built by appending: GCC 12's -Wrestrict misfires on "'" + std::string(...).
+                if (!x) r.fail(value.source(), std::string(1, '\'').append(key.str()).append("' in 'set' must be a number"));
                 std::ostringstream text;
                 text.precision(17);
                 text << *x;

@@ -214,7 +214,9 @@ TEST_F(SweepFile, BadFilesNameTheFileLineAndKey) {
         ASSERT_NE(e, "") << c.text;
         EXPECT_NE(e.find("sweep.toml"), std::string::npos) << e;
         EXPECT_NE(e.find(c.expected_fragment), std::string::npos) << e;
-        if (c.line > 0) EXPECT_NE(e.find("sweep.toml:" + std::to_string(c.line) + ":"), std::string::npos) << e;
+        if (c.line > 0) {
+            EXPECT_NE(e.find("sweep.toml:" + std::to_string(c.line) + ":"), std::string::npos) << e;
+        }
     }
 }
 
