@@ -9,6 +9,7 @@
 #include "bvh/huge_page_allocator.h"
 #include "bvh/bvh_spec.h"
 #include "bvh/leaf_triangles.h"
+#include "bvh/queries.h"
 #include "bvh/slab_test.h"
 #include "bvh/top_down.h"
 #include "core/stats.h"
@@ -26,18 +27,12 @@ public:
 
     template <class Count>
     Hit closest(const Ray& ray, Count& count) const {
-        Hit best;
-        best.t = ray.tmax;
-        robust_ ? traverse<true, false>(ray, best, count) : traverse<false, false>(ray, best, count);
-        if (!best.found()) best.t = INFINITY;
-        return best;
+        return BvhQueries::closest(*this, robust_, ray, count);
     }
 
     template <class Count>
     bool any(const Ray& ray, Count& count) const {
-        Hit best;
-        best.t = ray.tmax;
-        return robust_ ? traverse<true, true>(ray, best, count) : traverse<false, true>(ray, best, count);
+        return BvhQueries::any(*this, robust_, ray, count);
     }
 
     BuildStats stats() const {
@@ -58,6 +53,7 @@ public:
     const LeafTriangles& triangles() const { return triangles_; }
 
 private:
+    friend struct BvhQueries;
     /// Closest hit (AnyHit = false: `best` is updated, best.t bounds the
     /// search) or any hit (returns at the first one). Ties stay correct
     /// because a node is pruned only when it starts strictly beyond best.t.
