@@ -40,6 +40,14 @@ constexpr float gamma_bound(int n) {
     return (float(n) * eps) / (1 - float(n) * eps);
 }
 
+/// The largest computed entry distance at which a box or cell may still hold
+/// a hit at `t`. Entry distances carry up to gamma(3) relative rounding (Ize
+/// 2013), so a box that touches the closest hit (a vertex on its face) can be
+/// computed as entered a few ulps beyond it, and it may hold a hit at the same
+/// t that the lower-index tie rule prefers. Closest-hit pruning that compares
+/// against this limit keeps every structure's answer equal to brute force's.
+inline float entry_limit(float t) { return t * (1 + 2 * gamma_bound(3)); }
+
 /// What a box traversal needs of a ray, computed once per ray.
 ///
 /// `inv_dir` is 1/d: a direction component of +0 or -0 gives +inf or -inf, so

@@ -116,11 +116,18 @@ public:
 private:
     /// Visits the leaves the ray crosses in [tmin, tmax] front to back and
     /// calls `leaf(range)` on each until it returns true. A cell whose entry
-    /// distance lies beyond `tlimit` (the closest hit so far) is skipped:
-    /// nothing in it can be closer. Equal distances are still visited, so the
+    /// distance lies beyond the entry_limit of `tlimit` (the closest hit so
+    /// far) is skipped: nothing in it can be closer. Equal distances are still visited, so the
     /// lower-index tie rule sees every candidate. Skipped, not a stop: a ray
     /// lying in a split plane pushes a cell entered where the current one is,
     /// so the stack is not sorted by entry distance.
+    ///
+    /// Robust as the BVH's slabs are (Ize 2013): every far end of a cell is
+    /// scaled by 1 + 2 gamma(3), so rounding in the split distances never
+    /// skips a cell the ray truly crosses. Without it, a ray through a vertex
+    /// where two split planes meet (SAH planes lie on vertices) computes the
+    /// second plane's distance an ulp before the cell's entry and skips the
+    /// one cell that holds the triangle it hits.
     template <class Count, class Leaf>
     void traverse(const Ray& ray, const float& tlimit, Count& count, Leaf&& leaf) const {
         const BoxRay box_ray(ray);
@@ -137,7 +144,7 @@ private:
         int top = 0;
         std::uint32_t index = 0;
         for (;;) {
-            if (!(tmin > tlimit)) {
+            if (!(tmin > entry_limit(tlimit))) {
                 const KdNode node = data_.nodes[index];
                 count.node();
                 if (!node.is_leaf()) {
@@ -149,17 +156,20 @@ private:
                     // side; an origin on the plane gives NaN: the ray lies in
                     // the plane and both cells are visited over the whole
                     // interval (the NaN-ignoring min/max below).
+                    // t_split is where the second cell starts and, scaled,
+                    // where the first one ends.
                     const float t_split = (node.split() - org[a]) * inv_dir[a];
+                    const float t_split_far = t_split * (1 + 2 * gamma_bound(3));
                     const bool below_first = !(inv_dir[a] < 0);
                     const std::uint32_t first = below_first ? index + 1 : node.above_child();
                     const std::uint32_t second = below_first ? node.above_child() : index + 1;
                     if (t_split > tmax) {
                         index = first;
-                    } else if (t_split < tmin) {
+                    } else if (t_split_far < tmin) {
                         index = second;
                     } else {
                         stack[top++] = {second, max_ignoring_nan(tmin, t_split), tmax};
-                        tmax = min_ignoring_nan(tmax, t_split);
+                        tmax = min_ignoring_nan(tmax, t_split_far);
                         index = first;
                     }
                     continue;
