@@ -15,7 +15,7 @@ e = html.escape
 
 CASE_KEYS = ("id", "name", "description", "property", "rays", "results")
 RESULT_KEYS = ("configuration", "rays", "misses", "false_hits", "wrong_prim", "self_hits", "traversal_misses",
-               "max_t_error_ulps", "trace_seconds", "error")
+               "traversal_mismatches", "max_t_error_ulps", "trace_seconds", "error")
 
 STYLE = """
 td.cell { text-align: right; font-variant-numeric: tabular-nums; min-width: 2.5em; }
@@ -78,15 +78,16 @@ def matrix(data):
 
 def totals_table(data):
     head = ("<tr><th>configuration</th><th>leaks</th><th>false hits</th><th>wrong primitive</th>"
-            "<th>traversal misses</th><th>self-hits</th><th>max t error (ulps)</th><th>Mrays/s</th></tr>")
+            "<th>traversal misses</th><th>other differences from brute force</th><th>self-hits</th><th>max t error (ulps)</th><th>Mrays/s</th></tr>")
     rows = []
     for k, config in enumerate(data["configurations"]):
         results = [case["results"][k] for case in data["cases"]]
         trav = [r["traversal_misses"] for r in results if r["traversal_misses"] is not None]
+        diff = [r["traversal_mismatches"] for r in results if r["traversal_mismatches"] is not None]
         rays = sum(r["rays"] for r in results)
         time = sum(r["trace_seconds"] for r in results)
         cells = [sum(r["misses"] for r in results), sum(r["false_hits"] for r in results),
-                 sum(r["wrong_prim"] for r in results), sum(trav) if trav else "-",
+                 sum(r["wrong_prim"] for r in results), sum(trav) if trav else "-", sum(diff) if diff else "-",
                  sum(r["self_hits"] for r in results), f"{max(r['max_t_error_ulps'] for r in results):.3g}",
                  f"{rays / time / 1e6:.3g}" if time else "-"]
         rows.append(f"<tr><td>{e(config)}</td>" + "".join(f"<td class=\"num\">{c}</td>" for c in cells) + "</tr>")

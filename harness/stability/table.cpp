@@ -14,7 +14,7 @@ namespace {
 /// A configuration's figures summed over every case.
 struct Totals {
     std::size_t rays = 0, misses = 0, false_hits = 0, wrong_prim = 0, self_hits = 0, failed_cases = 0;
-    std::optional<std::size_t> traversal_misses;
+    std::optional<std::size_t> traversal_misses, traversal_mismatches;
     double max_t_error_ulps = 0, trace_seconds = 0;
 };
 
@@ -29,6 +29,8 @@ Totals totals(const StabilityReport& report, std::size_t configuration) {
         t.wrong_prim += o.wrong_prim;
         t.self_hits += o.self_hits;
         if (o.traversal_misses) t.traversal_misses = t.traversal_misses.value_or(0) + *o.traversal_misses;
+        if (o.traversal_mismatches)
+            t.traversal_mismatches = t.traversal_mismatches.value_or(0) + *o.traversal_mismatches;
         t.max_t_error_ulps = std::max(t.max_t_error_ulps, o.max_t_error_ulps);
         t.trace_seconds += o.trace_seconds;
     }
@@ -53,18 +55,20 @@ void print_stability_table(const StabilityReport& report, std::ostream& out) {
         for (const CaseOutcome& o : c.outcomes) out << fmt::format("{:>5}", cell(o));
         out << "\n";
     }
-    out << fmt::format("\n{:<4} {:<44} {:>6} {:>6} {:>6} {:>6} {:>6} {:>9} {:>8}\n", "", "configuration", "leaks",
-                       "false", "wrong", "trav.", "self", "max ulps", "Mrays/s");
+    out << fmt::format("\n{:<4} {:<44} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>9} {:>8}\n", "", "configuration",
+                       "leaks", "false", "wrong", "trav.", "diff", "self", "max ulps", "Mrays/s");
     for (std::size_t k = 0; k < n; ++k) {
         const Totals t = totals(report, k);
-        out << fmt::format("{:<4} {:<44} {:>6} {:>6} {:>6} {:>6} {:>6} {:>9.3g} {:>8.3g}{}\n", fmt::format("c{}", k + 1),
-                           report.configurations[k], t.misses, t.false_hits, t.wrong_prim,
-                           t.traversal_misses ? std::to_string(*t.traversal_misses) : "-", t.self_hits,
+        const auto optional = [](std::optional<std::size_t> v) { return v ? std::to_string(*v) : "-"; };
+        out << fmt::format("{:<4} {:<44} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>9.3g} {:>8.3g}{}\n",
+                           fmt::format("c{}", k + 1), report.configurations[k], t.misses, t.false_hits, t.wrong_prim,
+                           optional(t.traversal_misses), optional(t.traversal_mismatches), t.self_hits,
                            t.max_t_error_ulps, t.trace_seconds > 0 ? double(t.rays) / t.trace_seconds / 1e6 : 0.0,
                            t.failed_cases ? fmt::format("  ERROR in {} case(s)", t.failed_cases) : "");
     }
-    out << "\nleaks: expected hits missed; trav.: misses of the structure where brute force with its kernel "
-           "hits; self: case 10 hits on the source triangle\n";
+    out << "\nleaks: expected hits missed; trav.: misses of the structure where brute force with its kernel hits;\n"
+           "diff: other answers unlike brute force's with its kernel (another primitive or t: a candidate the\n"
+           "kernel places beyond the cell it lies in); self: case 10 hits on the source triangle\n";
     for (const CaseReport& c : report.cases) {
         if (c.reference_misses)
             out << fmt::format("note: the reference {} misses {} ray(s) of case {} that must hit\n", reference_spec,
