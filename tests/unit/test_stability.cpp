@@ -85,6 +85,28 @@ TEST(Stability, RobustTraversalsLoseNoHitOfBruteForce) {
         }
 }
 
+TEST(Stability, RobustTraversalsGiveBruteForcesAnswerAtVerticesAndTies) {
+    // At the full size (the small one is too coarse to meet them): rays
+    // through vertices where split planes and cell faces meet (2a), shared
+    // edges (2b, 4a), the integer grid (5), ray origins on slab planes (6), and
+    // coplanar and duplicate triangles where the lower-index tie rule decides
+    // (11b, 11c). Through a robust traversal the same kernel must give brute
+    // force's primitive and t on every ray: a cell the ray touches is never
+    // skipped, even where its entry is computed an ulp beyond the hit.
+    std::vector<std::string> configurations;
+    for (const char* structure : {"grid:res=auto", "grid:res=1", "kdtree:split=sah", "kdtree:split=spatial"})
+        for (const char* kernel : {"wt", "mt64"})
+            configurations.push_back(std::string(structure) + ",kernel=" + kernel);
+    const StabilityReport report =
+        run_stability(configurations, CaseSize::full, {"2a", "2b", "4a", "5", "6", "11b", "11c"});
+    for (const CaseReport& c : report.cases)
+        for (const CaseOutcome& o : c.outcomes) {
+            ASSERT_TRUE(o.traversal_misses && o.traversal_mismatches) << o.configuration;
+            EXPECT_EQ(*o.traversal_misses, 0u) << "case " << c.info->id << " on " << o.configuration;
+            EXPECT_EQ(*o.traversal_mismatches, 0u) << "case " << c.info->id << " on " << o.configuration;
+        }
+}
+
 TEST(Stability, ZeroAreaTrianglesAndUntraceableRaysAreNeverHit) {
     for (const std::string id : {"12", "13"})
         for (const CaseOutcome& o : case_report(id).outcomes)
