@@ -1,4 +1,4 @@
-"""python3 -m reports build|compare|history: see DESIGN.md's command-line contract.
+"""python3 -m reports build|compare|history|table: see DESIGN.md's command-line contract.
 Exit codes: 0 fine, 1 a regression was found, 2 unusable input."""
 
 from __future__ import annotations
@@ -40,6 +40,13 @@ def cmd_history(args):
     regressed, text = history.check(args.results, args.db, args.window, args.threshold, args.alpha)
     print(text)
     return 1 if regressed else 0
+
+
+def cmd_table(args):
+    from .table import speed_table
+
+    print(speed_table(args.results, args.baseline, warn=lambda m: print(m, file=sys.stderr)))
+    return 0
 
 
 def fraction(text):
@@ -87,6 +94,12 @@ def parser():
     h.add_argument("--window", type=positive_int, default=5, help="earlier runs to compare with (check; 5)")
     tests(h)
     h.set_defaults(run=cmd_history)
+
+    t = sub.add_parser("table", help="print the speed table: every structure as a ratio to a baseline (Markdown)")
+    t.add_argument("results", nargs="+", help="result files of raybench bench")
+    t.add_argument("--baseline", default="embree:quality=medium",
+                   help="the spec, as the sweep names it, to divide by (embree:quality=medium)")
+    t.set_defaults(run=cmd_table)
     return p
 
 

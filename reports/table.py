@@ -1,0 +1,74 @@
+"""The speed table: every structure of a result file against one baseline
+measured in the same run on the same rays (Embree by default), as a Markdown
+table with the context that makes its numbers readable (CPU, load, build)."""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+from .load import ResultsError, load_results
+
+DEFAULT_BASELINE = "embree:quality=medium"
+
+
+def _fmt(v, digits=3):
+    return "–" if v is None else f"{v:.{digits}g}"
+
+
+def _ratio(v, base):
+    return "–" if v is None or not base else f"{v / base:.2f}×"
+
+
+def _rate(b):
+    r = b.counter("rays_per_second") if b else None
+    return r / 1e6 if r else None
+
+
+def speed_table(paths, baseline=DEFAULT_BASELINE, warn=None) -> str:
+    """One table per (scene, size, ray kind, threads): a row per spec with
+    closest and any Mrays/s and their ratios to `baseline`, build seconds and
+    build speed as a ratio (baseline build time / this build time), bytes per
+    triangle, nodes and triangles per ray and the SAH cost. Raises
+    ResultsError when a group has no `baseline` entry to divide by."""
+    kwargs = {} if warn is None else {"warn": warn}
+    out = []
+    for path in paths:
+        results = load_results(path, **kwargs)
+        groups = defaultdict(dict)  # (scene, tris, rays, threads) -> spec -> query -> Benchmark
+        for b in results.benchmarks:
+            if b.is_raybench:
+                groups[(b.scene, b.tris, b.rays, b.threads)].setdefault(b.spec, {})[b.query] = b
+        if not groups:
+            raise ResultsError(f"{path}: no raybench benchmarks")
+        c = results.context
+        out.append(f"CPU: {c.get('cpu_model', '?')}, {c.get('num_cpus', '?')} cores, load average "
+                   f"{', '.join(f'{x:.2f}' for x in c.get('load_avg', []))}; {c.get('raybench_build_type', '?')} "
+                   f"build, {c.get('raybench_compiler', '?')} {c.get('raybench_cxx_flags', '')}; "
+                   f"Embree {c.get('embree_version', '?')}; commit {c.get('raybench_git_commit', '?')[:12]}; "
+                   f"sweep {c.get('sweep_file', '?')}")
+        for (scene, tris, rays, threads), specs in groups.items():
+            if baseline not in specs:
+                raise ResultsError(f"{path}: scene '{scene}' ({tris} triangles, {rays} rays, {threads} threads) "
+                                   f"has no '{baseline}' to compare with")
+            base = specs[baseline]
+            base_build = next((q.counter("build_seconds") for q in base.values()), None)
+            any_entry = next(iter(next(iter(specs.values())).values()))
+            out.append("")
+            out.append(f"**{scene}**: {int(any_entry.triangles):,} triangles, {int(any_entry.counter('rays') or 0):,} "
+                       f"{rays} rays, {threads} thread(s); medians of the repetitions, ratios to `{baseline}`")
+            out.append("")
+            out.append("| spec | closest Mrays/s | vs base | any Mrays/s | vs base | build s | build speed vs base "
+                       "| bytes/tri | nodes/ray | tris/ray | SAH cost |")
+            out.append("|---|---|---|---|---|---|---|---|---|---|---|")
+            for spec, queries in specs.items():
+                closest, any_hit = queries.get("closest"), queries.get("any")
+                first = closest or any_hit
+                build = first.counter("build_seconds")
+                counts = closest or any_hit  # per-ray counts of the closest query when there is one
+                out.append(
+                    f"| `{spec}` | {_fmt(_rate(closest))} | {_ratio(_rate(closest), _rate(base.get('closest')))} "
+                    f"| {_fmt(_rate(any_hit))} | {_ratio(_rate(any_hit), _rate(base.get('any')))} "
+                    f"| {_fmt(build)} | {_ratio(base_build, build)} | {_fmt(first.counter('bytes_per_triangle'))} "
+                    f"| {_fmt(counts.counter('nodes_per_ray'))} | {_fmt(counts.counter('tris_per_ray'))} "
+                    f"| {_fmt(first.counter('sah_cost'))} |")
+    return "\n".join(out)

@@ -1,0 +1,71 @@
+"""`python3 -m reports table`: the speed table against a baseline, checked
+against the model the synthetic result file was made from."""
+
+import contextlib
+import io
+import math
+
+import pytest
+
+from test_reports import RAYS, SPECS, build_seconds, make_results, write
+
+from reports.__main__ import main
+
+
+def table(*args):
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(["table", *args])
+    return code, out.getvalue(), err.getvalue()
+
+
+def rows(text):
+    """spec -> cells of its row, for every Markdown row of the text."""
+    out = {}
+    for line in text.splitlines():
+        if line.startswith("| `"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            out.setdefault(cells[0].strip("`"), []).append(cells)
+    return out
+
+
+@pytest.fixture(scope="module")
+def results_file(tmp_path_factory):
+    data = make_results(reps=5, noise=0.0, tris=[10000], threads=(1,),
+                        specs=["bvh:split=sah-binned", "kdtree:split=sah", "embree:quality=medium"])
+    return write(tmp_path_factory.mktemp("table") / "results.json", data)
+
+
+def test_rates_and_ratios_follow_the_model(results_file):
+    code, text, _ = table(results_file)
+    assert code == 0
+    assert "Test CPU" in text  # the context is stated with the numbers
+    got = rows(text)  # three significant digits: within half a unit of the last
+    assert set(got) == {"bvh:split=sah-binned", "kdtree:split=sah", "embree:quality=medium"}
+    n = 10000
+    for spec, [cells] in got.items():
+        rate = SPECS[spec][1] / math.log10(n) ** 0.5  # make_results' model, closest query, 1 thread
+        base = SPECS["embree:quality=medium"][1] / math.log10(n) ** 0.5
+        assert float(cells[1]) == pytest.approx(rate / 1e6, rel=5e-3)
+        assert cells[2] == f"{rate / base:.2f}×"
+        assert float(cells[3]) == pytest.approx(1.5 * rate / 1e6, rel=5e-3)  # any is 1.5x in the model
+        assert cells[4] == f"{rate / base:.2f}×"
+        assert float(cells[5]) == pytest.approx(build_seconds(spec, n), rel=5e-3)
+        assert cells[6] == f"{build_seconds('embree:quality=medium', n) / build_seconds(spec, n):.2f}×"
+    assert got["embree:quality=medium"][0][7 + 1] == "–"  # no counted traversal for Embree
+
+
+def test_another_baseline_and_a_missing_one(results_file):
+    code, text, _ = table(results_file, "--baseline", "kdtree:split=sah")
+    assert code == 0
+    assert rows(text)["kdtree:split=sah"][0][2] == "1.00×"
+    code, text, err = table(results_file, "--baseline", "grid:res=auto")
+    assert code == 2 and text == ""
+    assert "results.json" in err and "grid:res=auto" in err
+
+
+def test_not_a_result_file(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{")
+    code, _, err = table(str(bad))
+    assert code == 2 and "bad.json" in err
