@@ -17,11 +17,15 @@ namespace raybench {
 namespace {
 
 /// A benchmark name is scene/tris/rays/spec/query/threads; the spec may hold
-/// no '/' (specs use ':' ',' '='), so splitting on '/' is exact.
+/// no '/' (specs use ':' ',' '='), so splitting on '/' is exact. A scene
+/// traced through its simplified mesh is named scene@ratio.
 struct BenchName {
     std::string scene, rays, spec, query;
     std::size_t tris = 0;
     int threads = 0;
+
+    /// The scene without its simplification ratio.
+    std::string base_scene() const { return scene.substr(0, scene.find('@')); }
 };
 
 std::optional<BenchName> parse_name(const std::string& name) {
@@ -46,6 +50,13 @@ std::string number(double x) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.3g", x);
     return buf;
+}
+
+/// A counter of a result entry, or `fallback` where it is absent or was not
+/// finite (written as null).
+double counter(const nlohmann::json& entry, const char* key, double fallback = 0) {
+    const auto it = entry.find(key);
+    return it != entry.end() && it->is_number() ? it->get<double>() : fallback;
 }
 
 double median(std::vector<double> v) {
@@ -101,7 +112,9 @@ Advice advise(const AdviceRequest& request) {
     for (const auto& b : results["benchmarks"]) {
         if (b.value("run_type", "") != "iteration" || b.value("error_occurred", false)) continue;
         const auto name = parse_name(b.value("run_name", b.value("name", "")));
-        if (!name || name->scene != req.scene) continue;
+        // Every simplification of the scene competes with the full mesh; a
+        // name given with its ratio (scene@0.1) asks for that mesh alone.
+        if (!name || (name->scene != req.scene && name->base_scene() != req.scene)) continue;
         scene_seen = true;
         if (name->query != query || name->threads != req.threads) continue;
         sizes.insert(name->tris);
@@ -133,14 +146,16 @@ Advice advise(const AdviceRequest& request) {
         c.spec = reps.front()->value("label", parse_name(name)->spec);
         std::vector<double> rates, builds;
         for (const nlohmann::json* r : reps) {
-            rates.push_back(r->value("rays_per_second", 0.0));
-            builds.push_back(r->value("build_seconds", 0.0));
+            rates.push_back(counter(*r, "rays_per_second"));
+            builds.push_back(counter(*r, "build_seconds"));
         }
         c.rays_per_second = median(rates);
         c.build_seconds = median(builds);
         const nlohmann::json& r = *reps.front();
-        const double wrong = r.value("misses", 0.0) + r.value("false_hits", 0.0) + r.value("wrong_prim", 0.0);
-        c.error = r.value("rays", 0.0) > 0 ? wrong / r.value("rays", 1.0) : 0.0;
+        const double wrong = counter(r, "misses") + counter(r, "false_hits") + counter(r, "wrong_prim");
+        c.error = counter(r, "rays") > 0 ? wrong / counter(r, "rays") : 0.0;
+        c.simplify = counter(r, "simplify", 1.0);
+        if (c.simplify != 1.0) c.error = std::max(c.error, counter(r, "p99_hit_distance"));
         c.cost_seconds = c.rays_per_second > 0 ? c.build_seconds + *req.rays / c.rays_per_second : INFINITY;
         families.insert(c.spec.substr(0, c.spec.find(':')));
         advice.ranked.push_back(std::move(c));
@@ -156,7 +171,7 @@ Advice advise(const AdviceRequest& request) {
     const Candidate& best = advice.ranked.front();
     if (best.error > max_error)
         throw std::runtime_error("nothing measured for scene '" + req.scene + "' meets --max-error " +
-                                 number(max_error) + ": the most accurate, " + best.spec + ", errs on " +
+                                 number(max_error) + ": the most accurate, " + best.spec + ", errs by " +
                                  number(std::min_element(advice.ranked.begin(), advice.ranked.end(),
                                                          [](const Candidate& a, const Candidate& b) {
                                                              return a.error < b.error;
@@ -165,7 +180,8 @@ Advice advise(const AdviceRequest& request) {
     for (std::size_t i = 0; i < advice.ranked.size(); ++i) {
         Candidate& c = advice.ranked[i];
         if (c.error > max_error)
-            c.verdict = "too inaccurate: errs on " + number(c.error) + " of rays > " + number(max_error);
+            c.verdict = "too inaccurate: " + number(c.error) + " > " + number(max_error) +
+                        (c.simplify != 1.0 ? " (wrong answers, or p99 hit distance / diagonal)" : " of rays wrong");
         else if (i == 0)
             c.verdict = "chosen";
         else if (i == 1)

@@ -17,7 +17,10 @@ struct AdviceRequest {
     // 1e6 rays, closest hits, no error allowed.
     std::optional<double> rays;       ///< how many rays the user will trace with one build
     std::optional<Query> query;
-    std::optional<double> max_error;  ///< largest acceptable fraction of wrong answers
+    /// Largest acceptable fraction of wrong answers; for a simplified mesh it
+    /// also bounds the 99th-percentile hit-point distance to the full mesh's
+    /// hit, relative to the scene's diagonal.
+    std::optional<double> max_error;
     int threads = 1;
 };
 
@@ -25,9 +28,13 @@ struct AdviceRequest {
 struct Candidate {
     std::string name;  ///< the benchmark's name
     std::string spec;  ///< canonical spec (the benchmark's label)
+    double simplify = 1;  ///< the fraction of the scene's triangles kept (`raybench simplify`); 1: the full mesh
     double build_seconds = 0;
     double rays_per_second = 0;  ///< median over repetitions
-    double error = 0;            ///< (misses + false hits + wrong primitive) / rays
+    /// (misses + false hits + wrong primitive) / rays against the full mesh's
+    /// reference; for a simplified mesh, the larger of that and its p99
+    /// hit-point distance relative to the diagonal.
+    double error = 0;
     double cost_seconds = 0;     ///< build + rays / rays_per_second
     std::string verdict;         ///< why it lost, or "chosen" / "runner-up"
 };

@@ -23,12 +23,14 @@ void print(const Advice& a) {
     const Candidate& best = a.ranked.front();
     std::printf("Scene %s, %.3g rays per build, %s hits, %d thread(s), error at most %.3g:\n", r.scene.c_str(),
                 *r.rays, r.query == Query::closest ? "closest" : "any", r.threads, *r.max_error);
-    std::printf("  use %s  (build %.3g s + %.3g rays at %.3g Mrays/s = %.3g s, error %.3g)\n\n", best.spec.c_str(),
-                best.build_seconds, *r.rays, best.rays_per_second / 1e6, best.cost_seconds, best.error);
-    std::printf("%-56s %10s %10s %10s %10s  %s\n", "configuration", "build s", "Mrays/s", "total s", "error",
-                "verdict");
+    std::printf("  use %s", best.spec.c_str());
+    if (best.simplify != 1.0) std::printf(" on the mesh simplified to %.3g (raybench simplify --ratio %.3g)", best.simplify, best.simplify);
+    std::printf("  (build %.3g s + %.3g rays at %.3g Mrays/s = %.3g s, error %.3g)\n\n", best.build_seconds, *r.rays,
+                best.rays_per_second / 1e6, best.cost_seconds, best.error);
+    std::printf("%-56s %6s %10s %10s %10s %10s  %s\n", "configuration", "mesh", "build s", "Mrays/s", "total s",
+                "error", "verdict");
     for (const Candidate& c : a.ranked)
-        std::printf("%-56s %10.3g %10.3g %10.3g %10.3g  %s\n", c.spec.c_str(), c.build_seconds,
+        std::printf("%-56s %6.3g %10.3g %10.3g %10.3g %10.3g  %s\n", c.spec.c_str(), c.simplify, c.build_seconds,
                     c.rays_per_second / 1e6, c.cost_seconds, c.error, c.verdict.c_str());
     for (const std::string& family : a.unmeasured) std::printf("%-56s  not measured for this scene\n", family.c_str());
 }
@@ -46,7 +48,8 @@ void add_advise(CLI::App& app) {
     cmd->add_option("--query", o->query, "closest or any (default: the scene's needs, else closest)")
         ->check(CLI::IsMember({"closest", "any"}));
     cmd->add_option("--max-error", o->max_error,
-                    "largest acceptable fraction of wrong answers (default: the scene's needs, else 0)")
+                    "largest acceptable fraction of wrong answers, and for a simplified mesh of p99 hit distance / "
+                    "scene diagonal (default: the scene's needs, else 0)")
         ->check(CLI::Range(0.0, 1.0));
     cmd->add_option("--threads", o->request.threads, "thread count the results were measured with")
         ->capture_default_str()

@@ -6,12 +6,16 @@ import json
 import pytest
 
 
-def entry(scene, spec, rate, build, misses=0, rays=1000, query="closest", tris=1000, rep=0):
+def entry(scene, spec, rate, build, misses=0, rays=1000, query="closest", tris=1000, rep=0, simplify=1.0,
+          distance=None):
     name = f"{scene}/{tris}/random/{spec}/{query}/1"
-    return {"name": name, "run_name": name, "run_type": "iteration", "repetition_index": rep, "repetitions": 3,
-            "iterations": 10, "real_time": rays / rate * 1e3, "cpu_time": rays / rate * 1e3, "time_unit": "ms",
-            "rays_per_second": rate, "build_seconds": build, "rays": rays, "misses": misses, "false_hits": 0,
-            "wrong_prim": 0, "label": spec}
+    e = {"name": name, "run_name": name, "run_type": "iteration", "repetition_index": rep, "repetitions": 3,
+         "iterations": 10, "real_time": rays / rate * 1e3, "cpu_time": rays / rate * 1e3, "time_unit": "ms",
+         "rays_per_second": rate, "build_seconds": build, "rays": rays, "misses": misses, "false_hits": 0,
+         "wrong_prim": 0, "label": spec, "simplify": simplify}
+    if distance is not None:
+        e["p99_hit_distance"] = distance
+    return e
 
 
 def results_file(tmp_path, entries, context=None):
@@ -96,3 +100,39 @@ def test_a_scenes_declared_needs_are_its_defaults(cli, tmp_path):
     # A flag on the command line overrides the declared need.
     assert chosen(cli("advise", "--results", path, "--scene", "s", "--max-error", "0").stdout) == "bvh:split=sah-binned"
     assert chosen(cli("advise", "--results", path, "--scene", "s", "--rays", "1e3").stdout) == "grid:res=8"
+
+
+def test_simplified_meshes_compete_with_the_full_one(cli, tmp_path):
+    # The same structure on the full mesh and on two decimations (named
+    # scene@ratio by the sweep): each smaller mesh builds and traces faster but
+    # disagrees with the full mesh more.
+    entries = []
+    for rep in range(3):
+        entries.append(entry("s", "bvh:split=sah-binned", 1e6, 1.0, rep=rep))
+        entries.append(entry("s@0.5", "bvh:split=sah-binned", 2e6, 0.5, misses=1, distance=2e-5, simplify=0.5,
+                             rep=rep))
+        entries.append(entry("s@0.1", "bvh:split=sah-binned", 5e6, 0.1, misses=20, distance=3e-3, simplify=0.1,
+                             rep=rep))
+    path = results_file(tmp_path, entries)
+    advise = lambda e: cli("advise", "--results", path, "--scene", "s", "--rays", "1e7", "--max-error", e).stdout
+    # No error allowed: only the full mesh (costs 1 + 10 s).
+    out = advise("0")
+    assert chosen(out) == "bvh:split=sah-binned" and "simplified" not in out.splitlines()[1]
+    # 0.1% of rays and of the diagonal: the half mesh (0.5 + 5 s); the tenth
+    # errs on 2% of its rays.
+    out = advise("0.001")
+    assert "simplified to 0.5" in out.splitlines()[1]
+    tenth = next(l for l in out.splitlines() if l.startswith("bvh") and " 0.1 " in l)
+    assert "too inaccurate" in tenth
+    # 2% of rays but the tenth's hits lie 0.3% of the diagonal away: still in.
+    assert "simplified to 0.1" in advise("0.03").splitlines()[1]
+    # Its hit distance alone rules it out when rays agree within the budget.
+    entries = [entry("t", "bvh:split=sah-binned", 1e6, 1.0, rep=r) for r in range(3)] + [
+        entry("t@0.1", "bvh:split=sah-binned", 5e6, 0.1, distance=3e-3, simplify=0.1, rep=r) for r in range(3)]
+    path = results_file(tmp_path, entries)
+    out = cli("advise", "--results", path, "--scene", "t", "--rays", "1e7", "--max-error", "0.001").stdout
+    assert "simplified" not in out.splitlines()[1]
+    assert "p99 hit distance" in next(l for l in out.splitlines() if l.startswith("bvh") and " 0.1 " in l)
+    # Naming the ratio asks for that mesh alone.
+    out = cli("advise", "--results", path, "--scene", "t@0.1", "--rays", "1e7", "--max-error", "0.01").stdout
+    assert "simplified to 0.1" in out.splitlines()[1] and len([l for l in out.splitlines() if l.startswith("bvh")]) == 1
