@@ -1,5 +1,6 @@
 // `raybench advise --results RESULTS.json --scene NAME [--tris N] [--rays N]
 //                  [--query closest|any] [--max-error E] [--threads T]`
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -27,12 +28,15 @@ void print(const Advice& a) {
     if (best.simplify != 1.0) std::printf(" on the mesh simplified to %.3g (raybench simplify --ratio %.3g)", best.simplify, best.simplify);
     std::printf("  (build %.3g s + %.3g rays at %.3g Mrays/s = %.3g s, error %.3g)\n\n", best.build_seconds, *r.rays,
                 best.rays_per_second / 1e6, best.cost_seconds, best.error);
-    std::printf("%-56s %6s %10s %10s %10s %10s  %s\n", "configuration", "mesh", "build s", "Mrays/s", "total s",
+    int width = 13;  // "configuration"
+    for (const Candidate& c : a.ranked) width = std::max(width, int(c.spec.size()));
+    std::printf("%-*s %6s %10s %10s %10s %10s  %s\n", width, "configuration", "mesh", "build s", "Mrays/s", "total s",
                 "error", "verdict");
     for (const Candidate& c : a.ranked)
-        std::printf("%-56s %6.3g %10.3g %10.3g %10.3g %10.3g  %s\n", c.spec.c_str(), c.simplify, c.build_seconds,
-                    c.rays_per_second / 1e6, c.cost_seconds, c.error, c.verdict.c_str());
-    for (const std::string& family : a.unmeasured) std::printf("%-56s  not measured for this scene\n", family.c_str());
+        std::printf("%-*s %6.3g %10.3g %10.3g %10.3g %10.3g  %s\n", width, c.spec.c_str(), c.simplify,
+                    c.build_seconds, c.rays_per_second / 1e6, c.cost_seconds, c.error, c.verdict.c_str());
+    for (const std::string& family : a.unmeasured)
+        std::printf("%-*s  not measured for this scene\n", width, family.c_str());
 }
 
 }  // namespace
