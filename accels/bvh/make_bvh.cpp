@@ -13,7 +13,7 @@ std::unique_ptr<Accelerator> make_bvh(const Spec& spec, const Mesh& mesh, const 
         const std::string& width = spec.get("width");
         if (width == "8") return std::make_unique<Traced<WideBvh<Kernel, 8>>>(mesh, spec);
         if (width == "4") return std::make_unique<Traced<WideBvh<Kernel, 4>>>(mesh, spec);
-        return std::make_unique<Traced<Bvh<Kernel>>>(mesh, spec);
+        return std::make_unique<Traced<Bvh<Kernel>>>(mesh, spec);  // width 2
     });
 }
 

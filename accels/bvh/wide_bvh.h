@@ -1,9 +1,15 @@
 #pragma once
-// A W-wide BVH (W = 4 or 8) collapsed from the binary tree, its W child boxes
-// stored lane by lane so one SIMD slab test covers them all (the layout of
-// Embree's BVH4/BVH8 and of Wald et al. 2008, "Getting Rid of Packets").
+// A W-wide BVH (W = 2, 4 or 8) collapsed from the binary tree, its W child
+// boxes stored lane by lane so one SIMD slab test covers them all (the layout
+// of Embree's BVH4/BVH8 and of Wald et al. 2008, "Getting Rid of Packets").
 // Fewer, larger nodes mean fewer dependent cache misses per ray, which is
 // what bounds a large scene.
+//
+// W = 2 is the binary BVH itself: collapsing takes each sibling pair as it
+// is, so a node is one pair of the builder's tree (builder.h) in the same
+// depth-first order, 64 bytes holding its two 32-byte children structure of
+// arrays (12 box planes, then 2 child indices and 2 counts), and both
+// children are tested by one 2-lane slab test.
 #include <algorithm>
 #include <bit>
 #include <span>
@@ -21,6 +27,7 @@ namespace raybench {
 
 template <int W>
 struct alignas(64) WideNode {
+    static_assert(W == 2 || W == 4 || W == 8);
     BoxLanes<W> boxes;  ///< an unused slot has an empty box (lo = +inf, hi = -inf): never entered
     std::uint32_t child[W];  ///< inner child: its node index; leaf: its first triangle
     std::uint32_t count[W];  ///< triangles of a leaf child; 0 for an inner child or an unused slot
@@ -92,7 +99,7 @@ public:
         BuiltTree tree = build_bvh(bvh_split(spec), prim_refs(mesh), bvh_build_params(spec));
         const std::vector<WideNode<W>> wide = collapse<W>(tree.nodes);
         nodes_.assign(wide.begin(), wide.end());
-        binary_sah_cost_ = measure(tree.nodes).sah_cost;
+        binary_ = measure(tree.nodes);
         triangles_ = LeafTriangles(mesh, tree.order);
     }
 
@@ -110,13 +117,14 @@ public:
         BuildStats s;
         s.memory_bytes = nodes_.size() * sizeof(WideNode<W>);
         s.geometry_bytes = triangles_.bytes();
-        s.nodes = nodes_.size();
-        for (const WideNode<W>& n : nodes_)
-            for (int lane = 0; lane < W; ++lane) s.leaves += n.count[lane] != 0;
-        s.max_depth = depth_of(0);
+        // Width 2 is the binary tree and reports it as one (its root is a
+        // node, a leaf below it has depth 1); a wider tree counts its own.
+        s.nodes = W == 2 ? binary_.nodes : nodes_.size();
+        s.leaves = binary_.leaves;
+        s.max_depth = W == 2 ? binary_.max_depth : depth_of(0);
         s.triangle_references = triangles_.size();
         s.degenerate_triangles = degenerate_;
-        s.sah_cost = binary_sah_cost_;  // of the binary tree it was collapsed from
+        s.sah_cost = binary_.sah_cost;  // of the binary tree it was collapsed from
         return s;
     }
 
@@ -137,7 +145,8 @@ private:
     template <bool Robust, bool AnyHit, class Count>
     bool traverse(const Ray& ray, Hit& best, Count& count) const {
         if (nodes_.empty()) return false;
-        const SlabRay slab_ray(ray);
+        const SlabRay<W> slab_ray(ray);
+        const Lanes<W> tmin = splat<W>(ray.tmin);
         const typename Kernel::RayData kernel_ray = Kernel::prepare(ray);
         // Each wide node pushes at most W - 1 entries above the one it replaces.
         Pending stack[bvh_build::max_tree_depth * (W - 1) + 1];
@@ -155,17 +164,21 @@ private:
             } else {
                 const WideNode<W>& node = nodes_[current.child];
                 count.node();
+                if constexpr (fetch_ahead)
+                    for (int lane = 0; lane < W; ++lane) fetch(node.child[lane], node.count[lane]);
                 Lanes<W> tnear;
-                unsigned entered =
-                    lane_mask<W>(slab_test<Robust, W>(slab_ray, node.boxes, Lanes<W>{} + ray.tmin, Lanes<W>{} + best.t, tnear));
+                unsigned entered = lane_mask<W>(slab_test<Robust, W>(slab_ray, node.boxes, tmin, splat<W>(best.t), tnear));
                 if (entered != 0) {
-                    // Only the entered lanes (usually 1 to 3) are sorted: pushed
+                    current = entered_child(node, tnear, entered);
+                    entered &= entered - 1;
+                    // Most steps enter one child: it is taken with no stack.
+                    if (entered == 0) continue;
+                    // Only the entered lanes (usually 2 or 3) are sorted: pushed
                     // by insertion with the nearest on top, which is taken next.
                     const int first = size;
+                    stack[size++] = current;
                     for (; entered != 0; entered &= entered - 1) {
-                        const int lane = std::countr_zero(entered);
-                        prefetch(node.child[lane], node.count[lane]);
-                        const Pending p{node.child[lane], node.count[lane], tnear[lane]};
+                        const Pending p = entered_child(node, tnear, entered);
                         int i = size++;
                         if constexpr (!AnyHit)
                             for (; i > first && stack[i - 1].tnear < p.tnear; --i) stack[i] = stack[i - 1];
@@ -182,15 +195,27 @@ private:
         }
     }
 
-    /// The traversal is bound by memory latency: a child entered is fetched
-    /// whole (all cache lines of a node, or the start of a leaf's triangles)
-    /// while its siblings are still being sorted.
-    void prefetch(std::uint32_t child, std::uint32_t count) const {
-        if (count != 0) {
+    /// The traversal is bound by memory latency. A pair fetches both its
+    /// children (one line each) before its boxes are tested, a step ahead
+    /// (measured: 100K sphere, 0.43 -> 0.46x Embree); a wider node fetches a
+    /// child (all lines of a node, or the start of a leaf's triangles) only
+    /// once entered, while its siblings are sorted: fetching all W children
+    /// ahead would ask for up to 4 W lines a step.
+    static constexpr bool fetch_ahead = W == 2;
+
+    /// The child of the lowest lane set in `entered`.
+    [[gnu::always_inline]] Pending entered_child(const WideNode<W>& node, const Lanes<W>& tnear,
+                                                 unsigned entered) const {
+        const int lane = std::countr_zero(entered);
+        const std::uint32_t child = node.child[lane], count = node.count[lane];
+        if constexpr (!fetch_ahead) fetch(child, count);
+        return {child, count, tnear[lane]};
+    }
+    [[gnu::always_inline]] void fetch(std::uint32_t child, std::uint32_t count) const {
+        if (count != 0)
             triangles_.prefetch(child, count);
-            return;
-        }
-        prefetch_lines(&nodes_[child], sizeof(WideNode<W>));
+        else
+            prefetch_lines(&nodes_[child], sizeof(WideNode<W>));
     }
 
     /// Deepest leaf below wide node `n`; a leaf in the root's slots has depth 1.
@@ -206,7 +231,7 @@ private:
 
     HugeVector<WideNode<W>> nodes_;
     LeafTriangles triangles_;
-    double binary_sah_cost_ = 0;
+    TreeMeasures binary_;  ///< of the binary tree it was collapsed from
     bool robust_;
     std::size_t degenerate_;
 };

@@ -46,6 +46,12 @@ std::vector<Ray> random_rays(const Mesh& mesh, std::size_t count, std::uint64_t 
     return rays;
 }
 
+/// The tree a `bvh:` spec's builder makes of a mesh (before any traversal layout).
+BuiltTree built_tree(const Mesh& mesh, const std::string& spec) {
+    const Spec parsed = parse_spec(spec);
+    return build_bvh(bvh_split(parsed), prim_refs(mesh), bvh_build_params(parsed));
+}
+
 /// A flat square grid of 2 n^2 triangles in the plane z = height.
 Mesh flat_grid(int n, float height) {
     std::vector<Vec3f> v;
@@ -279,11 +285,11 @@ TEST_P(BvhEdgeCases, OriginsOnNodeSlabPlanes) {
     // Origins exactly on a face plane of a node's box, the direction parallel
     // to that plane (the 0 * inf case of the slab test) or crossing it.
     const Mesh& mesh = test_mesh("soup");
-    const Bvh<Watertight> tree(mesh, parse_spec("bvh:split=" + std::get<0>(GetParam())));
+    const BuiltTree tree = built_tree(mesh, "bvh:split=" + std::get<0>(GetParam()));
     Random rng(9);
     std::vector<Ray> rays;
-    for (std::size_t n = 0; n < tree.nodes().size(); n += 23) {
-        const AABB& box = tree.nodes()[n].bounds;
+    for (std::size_t n = 0; n < tree.nodes.size(); n += 23) {
+        const AABB& box = tree.nodes[n].bounds;
         const int axis = int(n % 3);
         for (float plane : {box.lo[axis], box.hi[axis]}) {
             Vec3f org = box.center();
@@ -325,10 +331,12 @@ TEST_P(BvhStructure, TreeInvariants) {
     const Mesh mesh = generate(mesh_name, 2000, 11, {{"degenerate", "0.05"}});
     ASSERT_GT(mesh.degenerate_count(), 0u);
     const int max_leaf = 3;
-    const Bvh<Watertight> tree(mesh, parse_spec("bvh:split=" + split + ",leaf=" + std::to_string(max_leaf)));
-    const auto nodes = tree.nodes();
-    const auto prims = tree.triangles().prims();
+    const std::string spec = "bvh:split=" + split + ",leaf=" + std::to_string(max_leaf);
+    const BuiltTree built = built_tree(mesh, spec);
+    const std::span<const BvhNode> nodes = built.nodes;
+    const std::span<const std::uint32_t> prims = built.order;
     ASSERT_FALSE(nodes.empty());
+    const Bvh<Watertight> tree(mesh, parse_spec(spec));
 
     // Sibling pairs depth first: a pre-order walk from the root meets the
     // pairs as (2, 3), (4, 5)... (slot 1 unused, so each pair fills one
@@ -358,8 +366,26 @@ TEST_P(BvhStructure, TreeInvariants) {
     walk(0, 0);
     EXPECT_EQ(next_pair, nodes.size());
     EXPECT_TRUE(nodes[1].bounds.is_empty());
-    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(nodes.data()) % 64, 0u);
     EXPECT_EQ(next_prim, prims.size());
+
+    // The traversal's layout: node k is the builder's pair (2k + 2, 2k + 3),
+    // each child's box, index and count in its lane of one 64-byte line.
+    const auto pairs = tree.nodes();
+    ASSERT_EQ(pairs.size(), (nodes.size() - 2) / 2);
+    EXPECT_EQ(sizeof(pairs[0]), 64u);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(pairs.data()) % 64, 0u);
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+        for (int lane = 0; lane < 2; ++lane) {
+            const BvhNode& child = nodes[2 * k + 2 + std::size_t(lane)];
+            for (int a = 0; a < 3; ++a) {
+                EXPECT_EQ(pairs[k].boxes.bound[0][a][lane], child.bounds.lo[a]) << k;
+                EXPECT_EQ(pairs[k].boxes.bound[1][a][lane], child.bounds.hi[a]) << k;
+            }
+            EXPECT_EQ(pairs[k].count[lane], child.count) << k;
+            EXPECT_EQ(pairs[k].child[lane], child.is_leaf() ? child.index : (child.index - 2) / 2) << k;
+        }
+    EXPECT_TRUE(std::equal(prims.begin(), prims.end(), tree.triangles().prims().begin(),
+                           tree.triangles().prims().end()));
 
     // Every hittable triangle exactly once.
     std::vector<std::uint32_t> sorted(prims.begin(), prims.end());
@@ -372,7 +398,7 @@ TEST_P(BvhStructure, TreeInvariants) {
     EXPECT_EQ(s.max_depth, deepest);
     EXPECT_EQ(s.triangle_references, mesh.size() - mesh.degenerate_count());
     EXPECT_EQ(s.degenerate_triangles, mesh.degenerate_count());
-    EXPECT_EQ(s.memory_bytes, nodes.size() * 32);
+    EXPECT_EQ(s.memory_bytes, (nodes.size() - 2) * 32);  // 32 bytes a child; the root's box is not kept
     EXPECT_EQ(s.geometry_bytes, prims.size() * (sizeof(Triangle) + 4));
     // A binary tree over L leaves has L - 1 inner nodes.
     EXPECT_EQ(s.nodes, 2 * s.leaves - 1);
@@ -390,10 +416,10 @@ TEST_P(BvhStructure, WideCollapseKeepsEveryLeafAndFillsTheNodes) {
     const auto& [mesh_name, split] = GetParam();
     const Mesh mesh = generate(mesh_name, 2000, 11, {});
     const std::string spec = "bvh:split=" + split + ",leaf=3";
-    const Bvh<Watertight> binary(mesh, parse_spec(spec));
+    const BuiltTree binary = built_tree(mesh, spec);
     std::size_t binary_leaves = 0;
     std::vector<std::uint32_t> leaf_starts;  // first triangle of each binary leaf
-    for (const BvhNode& n : binary.nodes())
+    for (const BvhNode& n : binary.nodes)
         if (n.is_leaf()) ++binary_leaves, leaf_starts.push_back(n.index);
     std::sort(leaf_starts.begin(), leaf_starts.end());
 
@@ -435,6 +461,7 @@ TEST_P(BvhStructure, WideCollapseKeepsEveryLeafAndFillsTheNodes) {
         EXPECT_EQ(covered, mesh.size());
         EXPECT_EQ(wide.stats().leaves, binary_leaves);
     };
+    check.template operator()<2>();
     check.template operator()<4>();
     check.template operator()<8>();
 }
