@@ -14,14 +14,35 @@ namespace raybench {
 /// Appends nodes in depth-first order. A builder calls `inner`, builds the
 /// below subtree (which therefore starts at the next index), calls
 /// `start_above` with the inner node's index, then builds the above subtree.
+/// An empty leaf that is a child is not written but marked in its parent (see
+/// KdNode); only one of a node's two children can be marked so.
 class KdTreeWriter {
 public:
     std::uint32_t inner(int axis, float split) {
         nodes_.push_back(KdNode::inner(axis, split));
-        return std::uint32_t(nodes_.size() - 1);
+        parent_ = std::uint32_t(nodes_.size() - 1);
+        writing_above_ = false;
+        return parent_;
     }
-    void start_above(std::uint32_t inner_node) { nodes_[inner_node].set_above_child(checked(nodes_.size(), "nodes")); }
+    void start_above(std::uint32_t inner_node) {
+        nodes_[inner_node].set_above_child(checked(nodes_.size(), "nodes"));
+        parent_ = inner_node;
+        writing_above_ = true;
+    }
     void leaf(std::span<const std::uint32_t> prims) {
+        const bool is_child = parent_ != no_parent;
+        const std::uint32_t parent = parent_;
+        parent_ = no_parent;
+        if (prims.empty() && is_child) {
+            // A below child: start_above will put the above child at the next
+            // index, which marks it. An above child: `none`, unless the below
+            // one is already marked.
+            if (!writing_above_) return;
+            if (nodes_[parent].below_child(parent) != KdNode::none) {
+                nodes_[parent].set_above_child(KdNode::none);
+                return;
+            }
+        }
         checked(prims_.size() + prims.size(), "triangle references");
         nodes_.push_back(KdNode::leaf(std::uint32_t(prims_.size()), checked(prims.size(), "triangles in a leaf")));
         prims_.insert(prims_.end(), prims.begin(), prims.end());
@@ -41,8 +62,11 @@ private:
             throw std::length_error(std::string("kd-tree: too many ") + what + " for the 8-byte node layout");
         return std::uint32_t(n);
     }
+    static constexpr std::uint32_t no_parent = ~0u;
     HugeVector<KdNode> nodes_;
     HugeVector<std::uint32_t> prims_;
+    std::uint32_t parent_ = no_parent;  ///< of the next node written, if it is a child
+    bool writing_above_ = false;        ///< which child of `parent_` that is
 };
 
 /// The depth bound: the parameter, or 8 + 1.3 log2(N) (Wald & Havran 2006,

@@ -20,9 +20,16 @@ namespace raybench {
 /// an inner node's above child (the below child is always the next node:
 /// depth-first order) or a leaf's triangle count. `payload_` is the split
 /// position (as float bits) or the leaf's offset into the triangle array.
+///
+/// An empty child is not stored (SAH trees are mostly empty leaves, and a
+/// visit to one costs a load and a mispredicted branch for nothing): an empty
+/// above child has index `none`, and an empty below child shows as an above
+/// child at the next index, where the below child would be.
 class KdNode {
 public:
     static constexpr std::uint32_t max_index = (1u << 30) - 1;
+    /// "No node here": the child is an empty leaf. The root is never a child.
+    static constexpr std::uint32_t none = 0;
 
     static KdNode inner(int axis, float split) { return {std::bit_cast<std::uint32_t>(split), std::uint32_t(axis)}; }
     static KdNode leaf(std::uint32_t offset, std::uint32_t count) { return {offset, (count << 2) | 3u}; }
@@ -30,6 +37,8 @@ public:
     bool is_leaf() const { return (bits_ & 3u) == 3u; }
     int axis() const { return int(bits_ & 3u); }
     float split() const { return std::bit_cast<float>(payload_); }
+    /// The children of the inner node at index `self`, or `none`.
+    std::uint32_t below_child(std::uint32_t self) const { return above_child() == self + 1 ? none : self + 1; }
     std::uint32_t above_child() const { return bits_ >> 2; }
     std::uint32_t offset() const { return payload_; }
     std::uint32_t count() const { return bits_ >> 2; }
@@ -117,10 +126,12 @@ private:
     /// Visits the leaves the ray crosses in [tmin, tmax] front to back and
     /// calls `leaf(range)` on each until it returns true. A cell whose entry
     /// distance lies beyond the entry_limit of `tlimit` (the closest hit so
-    /// far) is skipped: nothing in it can be closer. Equal distances are still visited, so the
-    /// lower-index tie rule sees every candidate. Skipped, not a stop: a ray
-    /// lying in a split plane pushes a cell entered where the current one is,
-    /// so the stack is not sorted by entry distance.
+    /// far) is skipped: nothing in it can be closer. Equal distances are still
+    /// visited, so the lower-index tie rule sees every candidate. Skipped, not
+    /// a stop: a ray lying in a split plane pushes a cell entered where the
+    /// current one is, so the stack is not sorted by entry distance. Only a
+    /// popped cell needs the test: going down, neither its entry nor `tlimit`
+    /// changes.
     ///
     /// Robust as the BVH's slabs are (Ize 2013): every far end of a cell is
     /// scaled by 1 + 2 gamma(3), so rounding in the split distances never
@@ -132,9 +143,18 @@ private:
     void traverse(const Ray& ray, const float& tlimit, Count& count, Leaf&& leaf) const {
         const BoxRay box_ray(ray);
         float tmin, tmax;
-        if (!slab_intersect<true>(box_ray, data_.bounds, ray.tmin, ray.tmax, tmin, tmax)) return;
+        if (!slab_intersect<true>(box_ray, data_.bounds, ray.tmin, ray.tmax, tmin, tmax) ||
+            tmin > entry_limit(tlimit))
+            return;
         const float org[3] = {ray.org.x, ray.org.y, ray.org.z};
         const float inv_dir[3] = {box_ray.inv_dir.x, box_ray.inv_dir.y, box_ray.inv_dir.z};
+        // The cell the ray is in before t_split comes first: below for a
+        // direction component >= +0, above for <= -0 (the sign of 1/d keeps
+        // the sign of a zero). As a mask, so the choice is two ALU operations
+        // and not a branch on the ray's direction at every node.
+        const std::uint32_t above_first[3] = {box_ray.inv_dir.x < 0 ? ~0u : 0u, box_ray.inv_dir.y < 0 ? ~0u : 0u,
+                                              box_ray.inv_dir.z < 0 ? ~0u : 0u};
+        const KdNode* const nodes = data_.nodes.data();
 
         struct Todo {
             std::uint32_t node;
@@ -144,44 +164,42 @@ private:
         int top = 0;
         std::uint32_t index = 0;
         for (;;) {
-            if (!(tmin > entry_limit(tlimit))) {
-                const KdNode node = data_.nodes[index];
-                count.node();
-                if (!node.is_leaf()) {
-                    const int a = node.axis();
-                    // The cell the ray is in before t_split comes first: below
-                    // for a direction component >= +0, above for <= -0 (the
-                    // sign of 1/d keeps the sign of a zero). With d = +-0 the
-                    // ray never crosses, t_split = +-inf picks the origin's
-                    // side; an origin on the plane gives NaN: the ray lies in
-                    // the plane and both cells are visited over the whole
-                    // interval (the NaN-ignoring min/max below).
-                    // t_split is where the second cell starts and, scaled,
-                    // where the first one ends.
-                    const float t_split = (node.split() - org[a]) * inv_dir[a];
-                    const float t_split_far = t_split * (1 + 2 * gamma_bound(3));
-                    const bool below_first = !(inv_dir[a] < 0);
-                    const std::uint32_t first = below_first ? index + 1 : node.above_child();
-                    const std::uint32_t second = below_first ? node.above_child() : index + 1;
-                    if (t_split > tmax) {
-                        index = first;
-                    } else if (t_split_far < tmin) {
-                        index = second;
-                    } else {
-                        stack[top++] = {second, max_ignoring_nan(tmin, t_split), tmax};
-                        tmax = min_ignoring_nan(tmax, t_split_far);
-                        index = first;
-                    }
-                    continue;
+            const KdNode node = nodes[index];
+            count.node();
+            if (!node.is_leaf()) {
+                // With d = +-0 the ray never crosses, t_split = +-inf picks the
+                // origin's side; an origin on the plane gives NaN: the ray lies
+                // in the plane and both cells are visited over the whole
+                // interval (the NaN-ignoring min/max below). t_split is where
+                // the second cell starts and, scaled, where the first one ends.
+                const int a = node.axis();
+                const float t_split = (node.split() - org[a]) * inv_dir[a];
+                const float t_split_far = t_split * (1 + 2 * gamma_bound(3));
+                const std::uint32_t below = node.below_child(index), above = node.above_child();
+                const std::uint32_t swap = (below ^ above) & above_first[a];
+                const std::uint32_t first = below ^ swap, second = above ^ swap;
+                if (t_split > tmax) {
+                    index = first;
+                } else if (t_split_far < tmin) {
+                    index = second;
+                } else {
+                    stack[top] = {second, max_ignoring_nan(tmin, t_split), tmax};
+                    top += second != KdNode::none;
+                    tmax = min_ignoring_nan(tmax, t_split_far);
+                    index = first;
                 }
+                if (index != KdNode::none) continue;
+            } else {
                 const IndexedTriangles range{tris_.data(), data_.prims.data() + node.offset(), node.count()};
                 if (leaf(range)) return;
             }
-            if (top == 0) return;
-            --top;
-            index = stack[top].node;
-            tmin = stack[top].tmin;
-            tmax = stack[top].tmax;
+            do {
+                if (top == 0) return;
+                --top;
+                index = stack[top].node;
+                tmin = stack[top].tmin;
+                tmax = stack[top].tmax;
+            } while (tmin > entry_limit(tlimit));
         }
     }
 

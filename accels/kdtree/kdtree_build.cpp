@@ -39,6 +39,8 @@ KdBuildParams kdtree_build_params(const Spec& spec) {
 
 namespace {
 
+/// The tree's cells, empty leaves that are not stored included: `nodes` and
+/// `leaves` count the full binary tree the builder made.
 struct StatsWalk {
     const KdTreeData& tree;
     const KdBuildParams& params;
@@ -46,8 +48,13 @@ struct StatsWalk {
     double cost = 0;  ///< sum of K_T A(inner) + K_I |leaf| A(leaf)
 
     void visit(std::uint32_t index, const AABB& cell, std::size_t depth) {
-        const KdNode node = tree.nodes[index];
+        ++stats.nodes;
         stats.max_depth = std::max(stats.max_depth, depth);
+        if (depth > 0 && index == KdNode::none) {  // an empty child (the root, node 0, is no child)
+            ++stats.leaves;
+            return;
+        }
+        const KdNode node = tree.nodes[index];
         const double area = cell.half_area();
         if (node.is_leaf()) {
             ++stats.leaves;
@@ -58,7 +65,7 @@ struct StatsWalk {
         cost += params.traversal_cost * area;
         AABB below = cell, above = cell;
         below.hi[node.axis()] = above.lo[node.axis()] = node.split();
-        visit(index + 1, below, depth + 1);
+        visit(node.below_child(index), below, depth + 1);
         visit(node.above_child(), above, depth + 1);
     }
 };
@@ -68,7 +75,6 @@ struct StatsWalk {
 KdTreeData build_kdtree(const Mesh& mesh, const KdBuildParams& params) {
     KdTreeData tree = params.split == KdSplit::sah ? build_sah(mesh, params) : build_spatial_median(mesh, params);
     BuildStats& s = tree.stats;
-    s.nodes = tree.nodes.size();
     s.memory_bytes = tree.nodes.size() * sizeof(KdNode) + tree.prims.size() * sizeof(std::uint32_t);
     s.degenerate_triangles = mesh.degenerate_count();
     StatsWalk walk{tree, params, s};

@@ -153,6 +153,28 @@ TEST(KdTree, TreesAreRealAndStatsConsistent) {
     }
 }
 
+TEST(KdTree, EmptyLeavesAreMarkedInTheParentNotStored) {
+    for (const NamedMesh& m : test_meshes()) {
+        for (const char* split : splits) {
+            SCOPED_TRACE(m.name + " " + split);
+            const KdTreeData tree = build_kdtree(m.mesh, kdtree_build_params(parse_spec(kd_spec(split))));
+            std::size_t stored_leaves = 0, references = 0;
+            for (const KdNode node : tree.nodes) {
+                if (!node.is_leaf()) continue;
+                ++stored_leaves;
+                references += node.count();
+                EXPECT_GT(node.count(), 0u);
+            }
+            // Every node the stats count but the array lacks is an empty leaf.
+            EXPECT_EQ(tree.stats.nodes - tree.nodes.size(), tree.stats.leaves - stored_leaves);
+            EXPECT_EQ(references, tree.prims.size());
+            if (std::string(split) == "sah") {
+                EXPECT_GT(tree.stats.leaves, 2 * stored_leaves);  // mostly empty cells
+            }
+        }
+    }
+}
+
 TEST(KdTree, SahTreeIsCheaperThanSpatialMiddle) {
     // Not a theorem, but the whole point of the heuristic on a clustered scene.
     const Mesh& soup = test_meshes()[1].mesh;
