@@ -64,7 +64,11 @@ struct KdBuildParams {
     KdSplit split = KdSplit::sah;
     std::uint32_t leaf_size = 8;  ///< spatial/median/mom: split nodes with more triangles
     int max_depth = 0;            ///< 0: 8 + 1.3 log2(N), the bound of Wald & Havran
-    double traversal_cost = 15;   ///< K_T
+    /// K_T. Wald & Havran use 15 against K_I = 20; here a traversal step costs
+    /// more than a test of a triangle stored in its leaf (a dependent load and
+    /// an unpredictable branch), and 70 measured best: 1M bumpy sphere, random
+    /// rays, 0.38x -> 0.46x Embree's rays/s, and a build twice as fast.
+    double traversal_cost = 70;
     double intersection_cost = 20;  ///< K_I
     double empty_factor = 0.8;    ///< lambda: the cost of a split with one empty side is scaled by this
 };

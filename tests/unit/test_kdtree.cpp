@@ -169,7 +169,7 @@ TEST(KdTree, EmptyLeavesAreMarkedInTheParentNotStored) {
             EXPECT_EQ(tree.stats.nodes - tree.nodes.size(), tree.stats.leaves - stored_leaves);
             EXPECT_EQ(references, tree.prims.size());
             if (std::string(split) == "sah") {
-                EXPECT_GT(tree.stats.leaves, 2 * stored_leaves);  // mostly empty cells
+                EXPECT_GT(tree.stats.leaves, stored_leaves);  // the empty bonus cuts off empty cells
             }
         }
     }
