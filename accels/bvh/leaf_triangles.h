@@ -1,12 +1,19 @@
 #pragma once
-// What a BVH keeps of the mesh: the hittable triangles copied into leaf order,
-// so that every leaf is one contiguous TriangleRange.
+// What a BVH keeps of the mesh: each leaf's triangles copied into a run of
+// triangle packs (triangle_pack.h), four to a pack, and the leaf loops over
+// them. Möller–Trumbore in float, the default kernel, tests a pack at once;
+// every other kernel takes the shared scalar loop (kernels/triangle_range.h)
+// over the same packs. The choice is made at compile time on the kernel type.
+#include <bit>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "bvh/builder.h"
 #include "bvh/huge_page_allocator.h"
 #include "bvh/prefetch.h"
+#include "bvh/triangle_pack.h"
+#include "core/hit.h"
 #include "core/mesh.h"
 #include "kernels/triangle_range.h"
 
@@ -19,29 +26,101 @@ inline std::vector<PrimRef> prim_refs(const Mesh& mesh) {
     return refs;
 }
 
+/// The `count` triangles of a leaf, from its first pack, as the scalar leaf
+/// loops and the tests see them.
+struct PackedTriangles {
+    const TrianglePack* packs;
+    std::uint32_t count;
+
+    Triangle triangle(std::uint32_t i) const { return packs[i / TrianglePack::size].triangle(int(i % TrianglePack::size)); }
+    std::uint32_t prim(std::uint32_t i) const { return packs[i / TrianglePack::size].prim[i % TrianglePack::size]; }
+};
+
+inline std::uint32_t packs_for(std::uint32_t triangles) {
+    return (triangles + TrianglePack::size - 1) / TrianglePack::size;
+}
+
 class LeafTriangles {
 public:
     LeafTriangles() = default;
-    LeafTriangles(const Mesh& mesh, std::span<const std::uint32_t> order) : prims_(order.begin(), order.end()) {
-        tris_.reserve(prims_.size());
-        for (std::uint32_t id : prims_) tris_.push_back(mesh.triangle(id));
+    /// Packs each leaf of `tree` (its run of `tree.order`) and points the
+    /// leaf at its first pack: afterwards a leaf's `index` is a pack index.
+    LeafTriangles(const Mesh& mesh, BuiltTree& tree) {
+        std::size_t packs = 0;
+        for (const BvhNode& n : tree.nodes) packs += packs_for(n.count);  // inner nodes and slot 1 count 0
+        TrianglePack padding{};
+        for (std::uint32_t& id : padding.prim) id = TrianglePack::no_prim;
+        packs_.assign(packs, padding);
+        std::uint32_t next = 0;
+        for (BvhNode& n : tree.nodes) {
+            if (!n.is_leaf()) continue;
+            for (std::uint32_t i = 0; i < n.count; ++i) {
+                const std::uint32_t id = tree.order[n.index + i];
+                packs_[next + i / TrianglePack::size].set(int(i % TrianglePack::size), mesh.triangle(id), id);
+            }
+            n.index = next;
+            next += packs_for(n.count);
+            triangles_ += n.count;
+        }
     }
 
-    TriangleRange range(std::uint32_t first, std::uint32_t count) const {
-        return {tris_.data() + first, prims_.data() + first, count};
+    PackedTriangles leaf(std::uint32_t first_pack, std::uint32_t count) const {
+        return {packs_.data() + first_pack, count};
     }
-    /// Starts fetching the cache lines of a run of triangles.
-    void prefetch(std::uint32_t first, std::uint32_t count) const {
-        prefetch_lines(tris_.data() + first, count * sizeof(Triangle));
-        prefetch_lines(prims_.data() + first, 1);
+
+    /// Updates `best` with any hit of the leaf in [tmin, best.t] that is
+    /// closer by `is_closer`; returns whether it did.
+    template <class Kernel, class Count>
+    bool closest(const typename Kernel::RayData& ray, std::uint32_t first_pack, std::uint32_t count, float tmin,
+                 Hit& best, Count& counter) const {
+        if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
+            return closest_in<Kernel>(ray, leaf(first_pack, count), tmin, best, counter);
+        } else {
+            for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
+            bool found = false;
+            const TrianglePack* const end = packs_.data() + first_pack + packs_for(count);
+            for (const TrianglePack* p = packs_.data() + first_pack; p != end; ++p) {
+                // All lanes are tested against the best.t of the pack's start;
+                // taking them in turn through is_closer then gives what the
+                // scalar loop gives (is_closer is a total order on (t, prim)).
+                const PackHits h = intersect(ray, *p, tmin, best.t);
+                for (unsigned m = h.mask; m != 0; m &= m - 1) {
+                    const int lane = std::countr_zero(m);
+                    if (!is_closer(h.t[lane], std::int32_t(p->prim[lane]), best)) continue;
+                    best = {h.t[lane], std::int32_t(p->prim[lane]), h.u[lane], h.v[lane]};
+                    found = true;
+                }
+            }
+            return found;
+        }
     }
-    std::size_t size() const { return tris_.size(); }
-    std::span<const std::uint32_t> prims() const { return prims_; }
-    std::size_t bytes() const { return tris_.size() * sizeof(Triangle) + prims_.size() * sizeof(std::uint32_t); }
+
+    /// Whether any triangle of the leaf is hit in [tmin, tmax].
+    template <class Kernel, class Count>
+    bool any(const typename Kernel::RayData& ray, std::uint32_t first_pack, std::uint32_t count, float tmin,
+             float tmax, Count& counter) const {
+        if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
+            return any_in<Kernel>(ray, leaf(first_pack, count), tmin, tmax, counter);
+        } else {
+            for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
+            const TrianglePack* const end = packs_.data() + first_pack + packs_for(count);
+            for (const TrianglePack* p = packs_.data() + first_pack; p != end; ++p)
+                if (intersect(ray, *p, tmin, tmax).mask != 0) return true;
+            return false;
+        }
+    }
+
+    /// Starts fetching the cache lines of a leaf's packs.
+    void prefetch(std::uint32_t first_pack, std::uint32_t count) const {
+        prefetch_lines(packs_.data() + first_pack, packs_for(count) * sizeof(TrianglePack));
+    }
+    /// Triangles stored (padding lanes not counted).
+    std::size_t size() const { return triangles_; }
+    std::size_t bytes() const { return packs_.size() * sizeof(TrianglePack); }
 
 private:
-    HugeVector<Triangle> tris_;
-    HugeVector<std::uint32_t> prims_;
+    HugeVector<TrianglePack> packs_;
+    std::size_t triangles_ = 0;
 };
 
 }  // namespace raybench

@@ -1,41 +1,20 @@
 #pragma once
-// The slab test of the BVH traversals on W boxes at once (GCC vector
-// extensions: with -march=native, one SSE/AVX instruction per step for all W
-// lanes; two lanes are half an SSE register). It is the test of core/aabb.h's
-// slab_intersect, reorganised for speed: the near and far planes of each
-// axis are chosen once per ray from the sign of the direction, and it is
-// always inlined.
+// The slab test of the BVH traversals on W boxes at once (lanes.h: one
+// SSE/AVX instruction per step for all W boxes; two lanes are half an SSE
+// register). It is the test of core/aabb.h's slab_intersect, reorganised for
+// speed: the near and far planes of each axis are chosen once per ray from
+// the sign of the direction, and it is always inlined.
 //
 // NaN: where an origin lies exactly on a slab plane and the direction is +-0
 // along that axis, (plane - org) * inv_dir is 0 * inf = NaN; as in aabb.h, a
 // NaN never tightens the interval, so the ray counts as inside the slab.
-#include <immintrin.h>
-
-#include <bit>
 #include <cstdint>
 
+#include "bvh/lanes.h"
 #include "core/aabb.h"
 #include "core/ray.h"
 
 namespace raybench {
-
-/// W floats in one SIMD register, and W integers of the same width.
-template <int W>
-struct LanesOf {
-    typedef float type __attribute__((vector_size(W * sizeof(float))));
-    typedef std::int32_t bits __attribute__((vector_size(W * sizeof(float))));
-};
-template <int W>
-using Lanes = typename LanesOf<W>::type;
-
-/// `x` in every lane: one broadcast. Written as an integer OR with zero,
-/// which GCC folds away: `Lanes<W>{} + x` is an addition it must keep (-0 + 0
-/// is +0, and the project builds with -frounding-math), and a vector built
-/// lane by lane costs an instruction per lane.
-template <int W>
-[[gnu::always_inline]] inline Lanes<W> splat(float x) {
-    return (Lanes<W>)(typename LanesOf<W>::bits{} | std::bit_cast<std::int32_t>(x));
-}
 
 /// A box per lane, axis by axis: bound[0] = lo, bound[1] = hi.
 template <int W>
@@ -89,21 +68,6 @@ template <bool Robust, int W>
     }
     tnear = t0;
     return t0 <= t1;
-}
-
-/// The lanes of a W-wide comparison result as a bit mask (bit i = lane i),
-/// so a traversal visits only the lanes that passed, with one bit scan each.
-template <int W, class Mask>
-[[gnu::always_inline]] inline unsigned lane_mask(Mask m) {
-    // Two lanes are the low half of an SSE register: widened, one movmskps.
-    if constexpr (W == 2) return unsigned(_mm_movemask_ps(__m128(__builtin_shufflevector(m, m, 0, 1, 1, 1)))) & 3u;
-#ifdef __AVX__
-    if constexpr (W == 8) return unsigned(_mm256_movemask_ps(__m256(m)));
-#endif
-    if constexpr (W == 4) return unsigned(_mm_movemask_ps(__m128(m)));
-    unsigned bits = 0;
-    for (int lane = 0; lane < W; ++lane) bits |= unsigned(m[lane] != 0) << lane;
-    return bits;
 }
 
 }  // namespace raybench

@@ -29,7 +29,7 @@ template <int W>
 struct alignas(64) WideNode {
     static_assert(W == 2 || W == 4 || W == 8);
     BoxLanes<W> boxes;  ///< an unused slot has an empty box (lo = +inf, hi = -inf): never entered
-    std::uint32_t child[W];  ///< inner child: its node index; leaf: its first triangle
+    std::uint32_t child[W];  ///< inner child: its node index; leaf: its first triangle pack
     std::uint32_t count[W];  ///< triangles of a leaf child; 0 for an inner child or an unused slot
 };
 
@@ -97,10 +97,10 @@ class WideBvh {
 public:
     WideBvh(const Mesh& mesh, const Spec& spec) : robust_(bvh_robust(spec)), degenerate_(mesh.degenerate_count()) {
         BuiltTree tree = build_bvh(bvh_split(spec), prim_refs(mesh), bvh_build_params(spec));
+        triangles_ = LeafTriangles(mesh, tree);  // leaves now name their first pack
         const std::vector<WideNode<W>> wide = collapse<W>(tree.nodes);
         nodes_.assign(wide.begin(), wide.end());
         binary_ = measure(tree.nodes);
-        triangles_ = LeafTriangles(mesh, tree.order);
     }
 
     template <class Count>
@@ -155,11 +155,13 @@ private:
         bool found = false;
         for (;;) {
             if (current.count != 0) {
-                const TriangleRange leaf = triangles_.range(current.child, current.count);
                 if constexpr (AnyHit) {
-                    if (any_in<Kernel>(kernel_ray, leaf, ray.tmin, ray.tmax, count)) return true;
+                    if (triangles_.template any<Kernel>(kernel_ray, current.child, current.count, ray.tmin, ray.tmax,
+                                                        count))
+                        return true;
                 } else {
-                    found |= closest_in<Kernel>(kernel_ray, leaf, ray.tmin, best, count);
+                    found |= triangles_.template closest<Kernel>(kernel_ray, current.child, current.count, ray.tmin,
+                                                                 best, count);
                 }
             } else {
                 const WideNode<W>& node = nodes_[current.child];

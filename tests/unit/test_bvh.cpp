@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -369,8 +370,11 @@ TEST_P(BvhStructure, TreeInvariants) {
     EXPECT_EQ(next_prim, prims.size());
 
     // The traversal's layout: node k is the builder's pair (2k + 2, 2k + 3),
-    // each child's box, index and count in its lane of one 64-byte line.
+    // each child's box, index and count in its lane of one 64-byte line; a
+    // leaf's triangles are copied into packs of four, padded with lanes that
+    // name no triangle.
     const auto pairs = tree.nodes();
+    std::size_t packs = 0;
     ASSERT_EQ(pairs.size(), (nodes.size() - 2) / 2);
     EXPECT_EQ(sizeof(pairs[0]), 64u);
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(pairs.data()) % 64, 0u);
@@ -382,10 +386,20 @@ TEST_P(BvhStructure, TreeInvariants) {
                 EXPECT_EQ(pairs[k].boxes.bound[1][a][lane], child.bounds.hi[a]) << k;
             }
             EXPECT_EQ(pairs[k].count[lane], child.count) << k;
-            EXPECT_EQ(pairs[k].child[lane], child.is_leaf() ? child.index : (child.index - 2) / 2) << k;
+            if (!child.is_leaf()) {
+                EXPECT_EQ(pairs[k].child[lane], (child.index - 2) / 2) << k;
+                continue;
+            }
+            const PackedTriangles leaf = tree.triangles().leaf(pairs[k].child[lane], child.count);
+            for (std::uint32_t i = 0; i < child.count; ++i) {
+                ASSERT_EQ(leaf.prim(i), prims[child.index + i]) << k;
+                const Triangle expected = mesh.triangle(leaf.prim(i)), got = leaf.triangle(i);
+                EXPECT_TRUE(expected.p0 == got.p0 && expected.p1 == got.p1 && expected.p2 == got.p2) << k;
+            }
+            const std::uint32_t lanes = packs_for(child.count) * TrianglePack::size;
+            for (std::uint32_t i = child.count; i < lanes; ++i) EXPECT_EQ(leaf.prim(i), TrianglePack::no_prim) << k;
+            packs += packs_for(child.count);
         }
-    EXPECT_TRUE(std::equal(prims.begin(), prims.end(), tree.triangles().prims().begin(),
-                           tree.triangles().prims().end()));
 
     // Every hittable triangle exactly once.
     std::vector<std::uint32_t> sorted(prims.begin(), prims.end());
@@ -399,7 +413,7 @@ TEST_P(BvhStructure, TreeInvariants) {
     EXPECT_EQ(s.triangle_references, mesh.size() - mesh.degenerate_count());
     EXPECT_EQ(s.degenerate_triangles, mesh.degenerate_count());
     EXPECT_EQ(s.memory_bytes, (nodes.size() - 2) * 32);  // 32 bytes a child; the root's box is not kept
-    EXPECT_EQ(s.geometry_bytes, prims.size() * (sizeof(Triangle) + 4));
+    EXPECT_EQ(s.geometry_bytes, packs * sizeof(TrianglePack));
     // A binary tree over L leaves has L - 1 inner nodes.
     EXPECT_EQ(s.nodes, 2 * s.leaves - 1);
 }
@@ -417,17 +431,16 @@ TEST_P(BvhStructure, WideCollapseKeepsEveryLeafAndFillsTheNodes) {
     const Mesh mesh = generate(mesh_name, 2000, 11, {});
     const std::string spec = "bvh:split=" + split + ",leaf=3";
     const BuiltTree binary = built_tree(mesh, spec);
-    std::size_t binary_leaves = 0;
-    std::vector<std::uint32_t> leaf_starts;  // first triangle of each binary leaf
+    std::vector<std::vector<std::uint32_t>> binary_leaves;  // each leaf's triangles
     for (const BvhNode& n : binary.nodes)
-        if (n.is_leaf()) ++binary_leaves, leaf_starts.push_back(n.index);
-    std::sort(leaf_starts.begin(), leaf_starts.end());
+        if (n.is_leaf()) binary_leaves.emplace_back(&binary.order[n.index], &binary.order[n.index] + n.count);
+    std::sort(binary_leaves.begin(), binary_leaves.end());
 
     const auto check = [&]<int W>() {
         const WideBvh<Watertight, W> wide(mesh, parse_spec(spec + ",width=" + std::to_string(W)));
         const auto nodes = wide.nodes();
         ASSERT_EQ(reinterpret_cast<std::uintptr_t>(nodes.data()) % 64, 0u);
-        std::vector<std::uint32_t> wide_starts;
+        std::vector<std::vector<std::uint32_t>> wide_leaves;
         std::size_t covered = 0;
         for (std::size_t i = 0; i < nodes.size(); ++i) {
             int used = 0, inner = 0;
@@ -442,10 +455,12 @@ TEST_P(BvhStructure, WideCollapseKeepsEveryLeafAndFillsTheNodes) {
                     ASSERT_LT(child, nodes.size());
                     continue;
                 }
-                wide_starts.push_back(child);
+                const PackedTriangles leaf = wide.triangles().leaf(child, count);
+                wide_leaves.emplace_back();
                 covered += count;
                 for (std::uint32_t k = 0; k < count; ++k) {
-                    const AABB tri = mesh.triangle(wide.triangles().prims()[child + k]).bounds();
+                    wide_leaves.back().push_back(leaf.prim(k));
+                    const AABB tri = mesh.triangle(leaf.prim(k)).bounds();
                     for (int a = 0; a < 3; ++a) {
                         EXPECT_LE(nodes[i].boxes.bound[0][a][lane], tri.lo[a]);
                         EXPECT_GE(nodes[i].boxes.bound[1][a][lane], tri.hi[a]);
@@ -456,10 +471,10 @@ TEST_P(BvhStructure, WideCollapseKeepsEveryLeafAndFillsTheNodes) {
             EXPECT_TRUE(used == W || inner == 0) << "wide node " << i << ": " << used << " lanes, " << inner << " inner";
         }
         // The same leaves as the binary tree, each once.
-        std::sort(wide_starts.begin(), wide_starts.end());
-        EXPECT_EQ(wide_starts, leaf_starts);
+        std::sort(wide_leaves.begin(), wide_leaves.end());
+        EXPECT_EQ(wide_leaves, binary_leaves);
         EXPECT_EQ(covered, mesh.size());
-        EXPECT_EQ(wide.stats().leaves, binary_leaves);
+        EXPECT_EQ(wide.stats().leaves, binary_leaves.size());
     };
     check.template operator()<2>();
     check.template operator()<4>();
@@ -506,6 +521,91 @@ TEST(BvhSah, CostOfTwoLeavesInClosedForm) {
         const auto bvh = make_accelerator("bvh:split=" + split + ",leaf=1", mesh);
         EXPECT_DOUBLE_EQ(bvh->stats().sah_cost, 1.0 + 2.0 / 11.0) << split;
         EXPECT_EQ(bvh->stats().max_depth, 1u);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// The triangle pack's lanes against the scalar kernel they reproduce.
+
+/// Bit for bit, so +0 and -0 (or two NaNs) are told apart as the brute-force
+/// comparison of the agreement tests would.
+bool same_bits(float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b); }
+
+TEST(TrianglePack, LanesMatchTheScalarKernelBitForBit) {
+    // Rays aimed at a triangle's vertices, edge points and interior (where
+    // rounding decides), at near-parallel and exactly parallel angles, with
+    // tmin/tmax windows ending at the hit; triangles of all scales, slivers,
+    // a repeated vertex and exactly collinear ones.
+    Random rng(41);
+    const auto point = [&](double scale) {
+        return Vec3f{float(rng.uniform(-1, 1) * scale), float(rng.uniform(-1, 1) * scale),
+                     float(rng.uniform(-1, 1) * scale)};
+    };
+    std::size_t hits = 0, tested = 0;
+    for (int round = 0; round < 3000; ++round) {
+        TrianglePack pack{};
+        Triangle tris[TrianglePack::size];
+        for (int lane = 0; lane < TrianglePack::size; ++lane) {
+            const double scale = std::pow(10.0, rng.uniform(-3, 3));
+            Triangle t{point(scale), point(scale), point(scale)};
+            const int kind = int(rng.uniform(0, 8));
+            if (kind == 0) t.p2 = t.p0;                              // repeated vertex
+            if (kind == 1) t.p2 = t.p0 + (t.p1 - t.p0) * 2.0f;        // collinear (exactly, for most)
+            if (kind == 2) t.p2 = t.p1 + Vec3f{1e-6f, 0, 0} * float(scale);  // sliver
+            tris[lane] = t;
+            pack.set(lane, t, std::uint32_t(round * 4 + lane));
+        }
+        const Triangle& target = tris[int(rng.uniform(0, TrianglePack::size))];
+        const double w1 = rng.uniform(), w2 = rng.uniform() * (1 - w1);
+        const int aim = int(rng.uniform(0, 4));
+        const Vec3f at = aim == 0   ? target.p1                                         // a vertex
+                         : aim == 1 ? target.p0 + (target.p2 - target.p0) * float(w1)  // an edge
+                                    : target.p0 + (target.p1 - target.p0) * float(w1) + (target.p2 - target.p0) * float(w2);
+        Ray ray;
+        ray.org = at + point(4.0);
+        ray.dir = at - ray.org;
+        if (aim == 3) ray.dir = target.p1 - target.p0;  // parallel to the triangle's plane
+        const auto r = MollerTrumboreFloat::prepare(ray);
+        for (int window = 0; window < 2; ++window) {
+            const float tmin = window ? float(rng.uniform(0, 1)) : 0.0f, tmax = window ? 1.0f : INFINITY;
+            const PackHits lanes = intersect(r, pack, tmin, tmax);
+            for (int lane = 0; lane < TrianglePack::size; ++lane) {
+                TriangleHit h{};
+                const bool scalar = MollerTrumboreFloat::intersect(r, tris[lane], tmin, tmax, h);
+                ++tested;
+                ASSERT_EQ(bool(lanes.mask >> lane & 1), scalar) << "round " << round << " lane " << lane;
+                if (!scalar) continue;
+                ++hits;
+                EXPECT_TRUE(same_bits(lanes.t[lane], h.t) && same_bits(lanes.u[lane], h.u) &&
+                            same_bits(lanes.v[lane], h.v))
+                    << "round " << round << " lane " << lane << ": t " << lanes.t[lane] << " vs " << h.t;
+            }
+        }
+    }
+    // One lane in four is aimed at: a good share of the tests must be hits.
+    EXPECT_GT(hits, tested / 20);
+}
+
+TEST(TrianglePack, PaddingLanesAreNeverHit) {
+    // A leaf of one triangle has three padding lanes, zero-size triangles at
+    // the origin: rays through the origin hit the real one, and with no real
+    // triangle there, nothing (a padding hit would show as occlusion).
+    const Mesh one({{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}}, {{0, 1, 2}});
+    const auto bvh = make_accelerator("bvh", one);
+    const std::vector<Ray> rays = {{{0, 0, 1}, {0, 0, -1}}, {{0, 0, 0}, {0, 0, 1}}, {{0, 0, -2}, {0, 0, 1}}};
+    const Answers a = answers(*bvh, rays);
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        ASSERT_TRUE(a.hits[i].found()) << i;
+        EXPECT_EQ(a.hits[i].prim, 0) << i;
+        EXPECT_EQ(a.hits[i].t, i == 1 ? 0.0f : std::abs(rays[i].org.z)) << i;
+    }
+    const Mesh away({{5, 5, 5}, {6, 5, 5}, {5, 6, 5}}, {{0, 1, 2}});
+    const auto far = make_accelerator("bvh", away);
+    const std::vector<Ray> through_origin = {{{-1, 0, 0}, {1, 0, 0}}, {{0, -1, 0}, {0, 1, 0}}};
+    const Answers b = answers(*far, through_origin);
+    for (std::size_t i = 0; i < through_origin.size(); ++i) {
+        EXPECT_FALSE(b.hits[i].found()) << i;
+        EXPECT_EQ(b.occluded[i], 0) << i;
     }
 }
 
