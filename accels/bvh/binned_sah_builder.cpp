@@ -11,8 +11,8 @@ namespace {
 
 class BinnedSahSplitter {
 public:
-    BinnedSahSplitter(std::vector<PrimRef>& refs, std::uint32_t bins)
-        : refs_(refs), bins_(bins), right_area_(bins), right_count_(bins) {
+    BinnedSahSplitter(std::vector<PrimRef>& refs, std::uint32_t bins, std::uint32_t block)
+        : refs_(refs), bins_(bins), block_(block), right_area_(bins), right_count_(bins) {
         for (auto& axis_bins : bin_) axis_bins.resize(bins);
     }
 
@@ -47,12 +47,15 @@ public:
                 left.extend(bin_[axis][i - 1].bounds);
                 count += bin_[axis][i - 1].count;
                 if (count == 0 || right_count_[i] == 0) continue;
-                const float cost = left.half_area() * float(count) + right_area_[i] * float(right_count_[i]);
+                const float cost = left.half_area() * bvh_build::leaf_blocks(count, block_) +
+                                   right_area_[i] * bvh_build::leaf_blocks(right_count_[i], block_);
                 if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = i;
             }
         }
         if (best_axis < 0) return std::nullopt;  // all centroids coincide
-        if (may_stop && bvh_build::leaf_is_cheaper(b.bounds.half_area(), best_cost, end - begin)) return std::nullopt;
+        if (may_stop &&
+            bvh_build::leaf_is_cheaper(b.bounds.half_area(), best_cost, bvh_build::leaf_blocks(end - begin, block_)))
+            return std::nullopt;
 
         const auto cut = std::partition(refs_.begin() + begin, refs_.begin() + end, [&](const PrimRef& r) {
             return binning.bin_of(r, best_axis) < best_bin;
@@ -87,7 +90,7 @@ private:
     };
 
     std::vector<PrimRef>& refs_;
-    std::uint32_t bins_;
+    std::uint32_t bins_, block_;
     std::vector<Bin> bin_[3];
     std::vector<float> right_area_;
     std::vector<std::uint32_t> right_count_;
@@ -96,7 +99,7 @@ private:
 }  // namespace
 
 BuiltTree build_binned_sah_bvh(std::vector<PrimRef> refs, const BuildParams& params) {
-    BinnedSahSplitter splitter(refs, params.bins);
+    BinnedSahSplitter splitter(refs, params.bins, params.block);
     return bvh_build::build_top_down(refs, params, splitter);
 }
 

@@ -32,6 +32,10 @@ struct PrimRef {
 struct BuildParams {
     std::uint32_t max_leaf = 4;  ///< a node with more triangles is always split
     std::uint32_t bins = 16;     ///< for the binned SAH
+    /// The SAH builders price a leaf's intersections in blocks of this many
+    /// primitives, rounded up (Embree's blocked SAH): a leaf loop that tests
+    /// four triangles at once pays for one block whether it holds 1 or 4.
+    std::uint32_t block = 1;
 };
 
 /// Traversal and intersection costs of the SAH, for building and for the

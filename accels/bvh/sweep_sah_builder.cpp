@@ -12,8 +12,9 @@ namespace {
 
 class SweepSahSplitter {
 public:
-    explicit SweepSahSplitter(std::vector<PrimRef>& refs)
-        : refs_(refs), original_(refs), is_left_(refs.size()), scratch_(refs.size()), right_area_(refs.size()) {
+    SweepSahSplitter(std::vector<PrimRef>& refs, std::uint32_t block)
+        : refs_(refs), original_(refs), block_(block), is_left_(refs.size()), scratch_(refs.size()),
+          right_area_(refs.size()) {
         for (int axis = 0; axis < 3; ++axis) {
             std::vector<std::uint32_t>& order = sorted_[axis];
             order.resize(refs.size());
@@ -42,11 +43,14 @@ public:
             AABB left;
             for (std::uint32_t i = begin + 1; i < end; ++i) {
                 left.extend(original_[order[i - 1]].bounds);
-                const float cost = left.half_area() * float(i - begin) + right_area_[i] * float(end - i);
+                const float cost = left.half_area() * bvh_build::leaf_blocks(i - begin, block_) +
+                                   right_area_[i] * bvh_build::leaf_blocks(end - i, block_);
                 if (cost < best_cost) best_cost = cost, best_axis = axis, best_cut = i;
             }
         }
-        if (may_stop && bvh_build::leaf_is_cheaper(b.bounds.half_area(), best_cost, end - begin)) return std::nullopt;
+        if (may_stop &&
+            bvh_build::leaf_is_cheaper(b.bounds.half_area(), best_cost, bvh_build::leaf_blocks(end - begin, block_)))
+            return std::nullopt;
         split_at(best_axis, begin, best_cut, end);
         return best_cut;
     }
@@ -77,6 +81,7 @@ private:
 
     std::vector<PrimRef>& refs_;
     const std::vector<PrimRef> original_;
+    const std::uint32_t block_;
     std::vector<std::uint32_t> sorted_[3];  ///< indices into original_, per axis
     std::vector<std::uint8_t> is_left_;
     std::vector<std::uint32_t> scratch_;
@@ -86,7 +91,7 @@ private:
 }  // namespace
 
 BuiltTree build_sweep_sah_bvh(std::vector<PrimRef> refs, const BuildParams& params) {
-    SweepSahSplitter splitter(refs);
+    SweepSahSplitter splitter(refs, params.block);
     return bvh_build::build_top_down(refs, params, splitter);
 }
 

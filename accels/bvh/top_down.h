@@ -104,11 +104,15 @@ BuiltTree build_top_down(std::vector<PrimRef>& refs, const BuildParams& params, 
     return TopDownBuilder<Splitter>(refs, params, splitter).run();
 }
 
+/// What a leaf of `count` primitives costs to test, in units of
+/// sah_intersection_cost: its blocks (BuildParams::block).
+inline float leaf_blocks(std::uint32_t count, std::uint32_t block) { return float((count + block - 1) / block); }
+
 /// The SAH cost of cutting a node of half-area `node_area` into two sides
-/// given as sum(half-area * count), against making it a leaf of `count`.
-inline bool leaf_is_cheaper(float node_area, float split_area_count, std::uint32_t count) {
-    const float split_cost = sah_traversal_cost + sah_intersection_cost * split_area_count / node_area;
-    return !(node_area > 0) || float(count) * sah_intersection_cost <= split_cost;
+/// given as sum(half-area * blocks), against making it a leaf of `blocks`.
+inline bool leaf_is_cheaper(float node_area, float split_area_blocks, float blocks) {
+    const float split_cost = sah_traversal_cost + sah_intersection_cost * split_area_blocks / node_area;
+    return !(node_area > 0) || blocks * sah_intersection_cost <= split_cost;
 }
 
 }  // namespace raybench::bvh_build

@@ -502,13 +502,40 @@ Mesh clustered(int clusters, int per_cluster, std::uint64_t seed) {
 
 TEST(BvhSah, SahBuildersBeatTheMedianOnClusteredAndSoupMeshes) {
     for (const Mesh& mesh : {clustered(37, 50, 4), generate("soup", 3000, 2, {})}) {
+        // kernel=wt: its leaves are priced per triangle, the cost stats() reports.
         const auto cost = [&](const std::string& split) {
-            return make_accelerator("bvh:split=" + split, mesh)->stats().sah_cost;
+            return make_accelerator("bvh:kernel=wt,split=" + split, mesh)->stats().sah_cost;
         };
         const double median = cost("median"), binned = cost("sah-binned"), sweep = cost("sah-sweep");
         EXPECT_GT(median, 0);
         EXPECT_LE(binned, median);
         EXPECT_LE(sweep, median);
+    }
+}
+
+/// The smallest number of triangles below an inner node of the tree.
+std::uint32_t smallest_inner_node(const BuiltTree& tree) {
+    std::uint32_t smallest = ~0u;
+    const auto below = [&](auto& self, std::uint32_t i) -> std::uint32_t {
+        const BvhNode& n = tree.nodes[i];
+        if (n.is_leaf()) return n.count;
+        const std::uint32_t count = self(self, n.index) + self(self, n.index + 1);
+        smallest = std::min(smallest, count);
+        return count;
+    };
+    below(below, 0);
+    return smallest;
+}
+
+TEST(BvhSah, LeavesTestedAPackAtATimeArePricedPerPack) {
+    // mt tests a leaf four triangles at once, so the SAH prices a leaf of up
+    // to four as one test: such a node costs less as a leaf than any split
+    // (which costs a traversal step more) and is never split. wt tests one
+    // by one: the SAH splits some of them.
+    const Mesh mesh = generate("sphere", 3000, 3, {{"bumps", "0.05"}});
+    for (const std::string split : {"sah-binned", "sah-sweep"}) {
+        EXPECT_GT(smallest_inner_node(built_tree(mesh, "bvh:kernel=mt,split=" + split)), 4u) << split;
+        EXPECT_LE(smallest_inner_node(built_tree(mesh, "bvh:kernel=wt,split=" + split)), 4u) << split;
     }
 }
 
