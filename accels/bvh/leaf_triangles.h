@@ -11,7 +11,6 @@
 
 #include "bvh/builder.h"
 #include "bvh/huge_page_allocator.h"
-#include "bvh/prefetch.h"
 #include "bvh/triangle_pack.h"
 #include "core/hit.h"
 #include "core/mesh.h"
@@ -110,10 +109,7 @@ public:
         }
     }
 
-    /// Starts fetching the cache lines of a leaf's packs.
-    void prefetch(std::uint32_t first_pack, std::uint32_t count) const {
-        prefetch_lines(packs_.data() + first_pack, packs_for(count) * sizeof(TrianglePack));
-    }
+    const TrianglePack* pack(std::uint32_t index) const { return packs_.data() + index; }
     /// Triangles stored (padding lanes not counted).
     std::size_t size() const { return triangles_; }
     std::size_t bytes() const { return packs_.size() * sizeof(TrianglePack); }

@@ -18,6 +18,7 @@
 #include "bvh/huge_page_allocator.h"
 #include "bvh/bvh_spec.h"
 #include "bvh/leaf_triangles.h"
+#include "bvh/prefetch.h"
 #include "bvh/queries.h"
 #include "bvh/slab_test.h"
 #include "bvh/top_down.h"
@@ -198,11 +199,11 @@ private:
     }
 
     /// The traversal is bound by memory latency. A pair fetches both its
-    /// children (one line each) before its boxes are tested, a step ahead
-    /// (measured: 100K sphere, 0.43 -> 0.46x Embree); a wider node fetches a
-    /// child (all lines of a node, or the start of a leaf's triangles) only
-    /// once entered, while its siblings are sorted: fetching all W children
-    /// ahead would ask for up to 4 W lines a step.
+    /// children (a line each, or a leaf's first pack) before its boxes are
+    /// tested, a step ahead (measured: 100K sphere, 0.43 -> 0.46x Embree); a
+    /// wider node fetches a child only once entered, while its siblings are
+    /// sorted: fetching all W children ahead would ask for up to 4 W lines a
+    /// step.
     static constexpr bool fetch_ahead = W == 2;
 
     /// The child of the lowest lane set in `entered`.
@@ -213,11 +214,12 @@ private:
         if constexpr (!fetch_ahead) fetch(child, count);
         return {child, count, tnear[lane]};
     }
+    /// A node whole, or a leaf's first pack (and more of the packs or nodes
+    /// that follow it): the address is selected, not branched on, since
+    /// whether a child is a leaf is what a branch predictor cannot guess.
     [[gnu::always_inline]] void fetch(std::uint32_t child, std::uint32_t count) const {
-        if (count != 0)
-            triangles_.prefetch(child, count);
-        else
-            prefetch_lines(&nodes_[child], sizeof(WideNode<W>));
+        const void* start = count != 0 ? static_cast<const void*>(triangles_.pack(child)) : &nodes_[child];
+        prefetch_lines<std::max(sizeof(WideNode<W>), sizeof(TrianglePack))>(start);
     }
 
     /// Deepest leaf below wide node `n`; a leaf in the root's slots has depth 1.
