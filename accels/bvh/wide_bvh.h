@@ -172,13 +172,24 @@ private:
                 Lanes<W> tnear;
                 unsigned entered = lane_mask<W>(slab_test<Robust, W>(slab_ray, node.boxes, tmin, splat<W>(best.t), tnear));
                 if (entered != 0) {
+                    // As Embree does: one child entered is taken at once, of
+                    // two the nearer is taken and the other pushed, and only
+                    // three or more go through a sort.
                     current = entered_child(node, tnear, entered);
                     entered &= entered - 1;
-                    // Most steps enter one child: it is taken with no stack.
                     if (entered == 0) continue;
-                    // Only the entered lanes (usually 2 or 3) are sorted: pushed
-                    // by insertion with the nearest on top, which is taken next.
+                    Pending other = entered_child(node, tnear, entered);
+                    entered &= entered - 1;
+                    if constexpr (!AnyHit)
+                        if (other.tnear < current.tnear) std::swap(current, other);
+                    if (entered == 0) {
+                        stack[size++] = other;
+                        continue;
+                    }
+                    // The rest pushed by insertion, the nearest on top, which is
+                    // taken next.
                     const int first = size;
+                    stack[size++] = other;
                     stack[size++] = current;
                     for (; entered != 0; entered &= entered - 1) {
                         const Pending p = entered_child(node, tnear, entered);
