@@ -140,9 +140,9 @@ private:
     };
 
     /// Closest hit (the entered children are taken nearest first) or any hit
-    /// (in lane order, returning at the first hit). A child entered is either
-    /// taken next or pushed; leaves are tested straight from their parent's
-    /// lane, never visited as nodes.
+    /// (taken unsorted, returning at the first hit). A child entered is
+    /// either taken next or pushed; leaves are tested straight from their
+    /// parent's lane, never visited as nodes.
     template <bool Robust, bool AnyHit, class Count>
     bool traverse(const Ray& ray, Hit& best, Count& count) const {
         if (nodes_.empty()) return false;
