@@ -193,12 +193,16 @@ private:
                 const float t_split = (node.split() - org[a]) * inv_dir[a];
                 const float t_split_far = t_split * (1 + 2 * gamma_bound(3));
                 const std::uint32_t below = node.below_child(index), above = node.above_child();
-                // The below child is the next node, most often in the same
-                // cache line; the above one is far away. Fetching it before the
-                // choice hides its latency when the ray goes there and when the
-                // branch mispredicts (1M triangles: 7% more rays/s; a prefetch
-                // of pushed cells only gained nothing).
+                // The next node (the below child, or the above one when below
+                // is empty) is most often in the same cache line; the above
+                // child, and the next node's, are far away. Fetching them
+                // before the choice hides their latency when the ray goes
+                // there and when the branch mispredicts (1M triangles: 7% and
+                // 5% more rays/s; a prefetch of pushed cells only gained
+                // nothing). An inner node is never the last node; a leaf's
+                // count read as a child index fetches a node near the root.
                 __builtin_prefetch(nodes + above);
+                __builtin_prefetch(nodes + nodes[index + 1].above_child());
                 const std::uint32_t swap = (below ^ above) & above_first[a];
                 const std::uint32_t first = below ^ swap, second = above ^ swap;
                 if (t_split > tmax) {
