@@ -37,7 +37,7 @@ public:
     bool is_leaf() const { return (bits_ & 3u) == 3u; }
     int axis() const { return int(bits_ & 3u); }
     float split() const { return std::bit_cast<float>(payload_); }
-    /// The children of the inner node at index `self`, or `none`.
+    /// The below child of the inner node at index `self`, or `none`.
     /// (Written as a mask: GCC makes a branch of the conditional, and it
     /// mispredicts on every other one-sided node.)
     std::uint32_t below_child(std::uint32_t self) const {
@@ -200,9 +200,10 @@ private:
                 // there and when the branch mispredicts (1M triangles: 7% and
                 // 5% more rays/s; a prefetch of pushed cells only gained
                 // nothing). An inner node is never the last node; a leaf's
-                // count read as a child index fetches a node near the root.
+                // count is masked to `none` (a mask: a branch mispredicts).
+                const KdNode next = nodes[index + 1];
                 __builtin_prefetch(nodes + above);
-                __builtin_prefetch(nodes + nodes[index + 1].above_child());
+                __builtin_prefetch(nodes + (next.above_child() & (std::uint32_t(next.is_leaf()) - 1u)));
                 const std::uint32_t swap = (below ^ above) & above_first[a];
                 const std::uint32_t first = below ^ swap, second = above ^ swap;
                 if (t_split > tmax) {
