@@ -71,9 +71,11 @@ struct KdBuildParams {
     int max_depth = 0;            ///< 0: 8 + 1.3 log2(N), the bound of Wald & Havran
     /// K_T. Wald & Havran use 15 against K_I = 20; here a traversal step costs
     /// more than a test of a triangle stored in its leaf (a dependent load and
-    /// an unpredictable branch), and 70 measured best: 1M bumpy sphere, random
-    /// rays, 0.38x -> 0.46x Embree's rays/s, and a build twice as fast.
-    double traversal_cost = 70;
+    /// an unpredictable branch), and 110 measured best on the 1M bumpy sphere
+    /// with random rays (ct=15 0.38x Embree's rays/s, 70 0.54x, 110 0.56x,
+    /// 150 0.56x, 200 0.55x; no difference at 10K and 100K), with a build
+    /// twice as fast and 40% fewer triangle references.
+    double traversal_cost = 110;
     double intersection_cost = 20;  ///< K_I
     double empty_factor = 0.8;    ///< lambda: the cost of a split with one empty side is scaled by this
 };

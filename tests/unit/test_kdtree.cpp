@@ -445,7 +445,9 @@ TEST(KdTree, OriginsOnSplitPlanes) {
             std::vector<Ray> rays;
             Random rng(14);
             const std::vector<Ray> base = test_rays(m.mesh, 100, 15);
-            for (std::size_t i = 0; i < tree.nodes.size() && rays.size() < 600; i += 7) {
+            // Planes spread over the whole tree, about 150 of them.
+            const std::size_t stride = std::max<std::size_t>(1, tree.nodes.size() / 300);
+            for (std::size_t i = 0; i < tree.nodes.size() && rays.size() < 600; i += stride) {
                 const KdNode node = tree.nodes[i];
                 if (node.is_leaf()) continue;
                 const int a = node.axis();
