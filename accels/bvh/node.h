@@ -1,7 +1,8 @@
 #pragma once
-// The binary BVH node: 32 bytes. The two children of a node are stored next
-// to each other, the pair starting at an even index, so one aligned 64-byte
-// cache line holds both boxes a traversal step tests (see builder.h).
+// The binary BVH node as the builders emit it: 32 bytes. The two children of
+// a node are stored next to each other, the pair starting at an even index
+// (see builder.h). The traversal keeps each pair as one 64-byte line with the
+// two children side by side in SIMD lanes (WideNode<2>, wide_bvh.h).
 #include <cstdint>
 
 #include "core/aabb.h"
