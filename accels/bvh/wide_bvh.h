@@ -209,13 +209,13 @@ private:
         }
     }
 
-    /// The traversal is bound by memory latency. A pair fetches both its
-    /// children (a line each, or a leaf's first pack) before its boxes are
-    /// tested, a step ahead (measured: 100K sphere, 0.43 -> 0.46x Embree); a
-    /// wider node fetches a child only once entered, while its siblings are
-    /// sorted: fetching all W children ahead would ask for up to 4 W lines a
-    /// step.
-    static constexpr bool fetch_ahead = W == 2;
+    /// The traversal is bound by memory latency. A node of 2 or 4 children
+    /// fetches them all (a child node, or a leaf's first pack) before its
+    /// boxes are tested, a step ahead (measured, closest vs Embree: binary,
+    /// 100K sphere 0.43 -> 0.46x; width 4, 1M sphere 0.79 -> 1.0x). An 8-wide
+    /// node fetches a child only once entered, while its siblings are sorted:
+    /// all 8 ahead is 32 lines a step (100K: 1.0 -> 0.9x; 1M: no gain).
+    static constexpr bool fetch_ahead = W <= 4;
 
     /// The child of the lowest lane set in `entered`.
     [[gnu::always_inline]] Pending entered_child(const WideNode<W>& node, const Lanes<W>& tnear,
