@@ -237,9 +237,9 @@ private:
     KdTreeData data_;
     /// A copy of each leaf's triangles in `prims` order, so a leaf test reads
     /// them in one run and not through an index per triangle: a cache miss
-    /// fewer per leaf on a large mesh (at 1M triangles, 10% more closest-hit
-    /// and 20% more any-hit rays/s), for 36 bytes per reference (5.5 per
-    /// triangle on a SAH tree) where one copy in mesh order took 36 per triangle.
+    /// fewer per leaf on a large mesh (1M bumpy sphere: 23% more rays/s), for
+    /// 36 bytes per reference (2.4 references per triangle there) where one
+    /// copy in mesh order took 36 bytes per triangle.
     HugeVector<Triangle> tris_;
 };
 
