@@ -613,6 +613,18 @@ TEST(TrianglePack, LanesMatchTheScalarKernelBitForBit) {
     EXPECT_GT(hits, tested / 20);
 }
 
+TEST(TrianglePack, LeavesOfSeveralPacksMatchBruteForce) {
+    // The median splits only above `leaf`, so leaves hold 7 to 13 triangles:
+    // two to four packs each, the last one padded.
+    const Mesh& mesh = test_mesh("sphere");
+    const std::vector<Ray> rays = random_rays(mesh, 1000, 43);
+    const Answers& expected = brute_answers("sphere", "mt", rays);
+    for (const char* width : {"2", "8"}) {
+        const auto bvh = make_accelerator(std::string("bvh:split=median,leaf=13,width=") + width, mesh);
+        expect_identical(expected, answers(*bvh, rays), rays, bvh->spec());
+    }
+}
+
 TEST(TrianglePack, PaddingLanesAreNeverHit) {
     // A leaf of one triangle has three padding lanes, zero-size triangles at
     // the origin: rays through the origin hit the real one, and with no real
