@@ -154,6 +154,11 @@ private:
         int size = 0;
         Pending current{0, 0, ray.tmin};  // the root is a wide node (collapse)
         bool found = false;
+        // Boxes entered up to this distance may hold a hit at best.t. Robust:
+        // its entry_limit, so a box touching the closest hit (a shared vertex
+        // on its face, computed an ulp beyond) is still entered and an equal-t
+        // hit of lower index wins, as in brute force.
+        const auto limit = [&] { return Robust ? entry_limit(best.t) : best.t; };
         for (;;) {
             if (current.count != 0) {
                 if constexpr (AnyHit) {
@@ -170,7 +175,7 @@ private:
                 if constexpr (fetch_ahead)
                     for (int lane = 0; lane < W; ++lane) fetch(node.child[lane], node.count[lane]);
                 Lanes<W> tnear;
-                unsigned entered = lane_mask<W>(slab_test<Robust, W>(slab_ray, node.boxes, tmin, splat<W>(best.t), tnear));
+                unsigned entered = lane_mask<W>(slab_test<Robust, W>(slab_ray, node.boxes, tmin, splat<W>(limit()), tnear));
                 if (entered != 0) {
                     // As Embree does: one child entered is taken at once, of
                     // two the nearer is taken and the other pushed, and only
@@ -205,7 +210,7 @@ private:
             do {
                 if (size == 0) return found;
                 current = stack[--size];
-            } while (current.tnear > best.t);
+            } while (current.tnear > limit());
         }
     }
 

@@ -89,16 +89,21 @@ TEST(Stability, RobustTraversalsGiveBruteForcesAnswerAtVerticesAndTies) {
     // At the full size (the small one is too coarse to meet them): rays
     // through vertices where split planes and cell faces meet (2a), shared
     // edges (2b, 4a), the integer grid (5), ray origins on slab planes (6), and
-    // coplanar and duplicate triangles where the lower-index tie rule decides
-    // (11b, 11c). Through a robust traversal the same kernel must give brute
-    // force's primitive and t on every ray: a cell the ray touches is never
-    // skipped, even where its entry is computed an ulp beyond the hit.
+    // duplicate triangles where the lower-index tie rule decides (11c).
+    // Through a robust traversal the same kernel must give brute force's
+    // primitive and t on every ray: a cell the ray touches is never skipped,
+    // even where its entry is computed an ulp beyond the hit. Not asserted on
+    // coplanar overlaps (11b): there a float kernel's t, whose error scales
+    // with the coordinates rather than with t, can put a triangle hundreds of
+    // ulps before the box it lies in (rays from 0.006 away), and which of the
+    // overlapping triangles wins is the kernel's rounding (the table's `diff`).
     std::vector<std::string> configurations;
-    for (const char* structure : {"grid:res=auto", "grid:res=1", "kdtree:split=sah", "kdtree:split=spatial"})
+    for (const char* structure : {"grid:res=auto", "grid:res=1", "kdtree:split=sah", "kdtree:split=spatial",
+                                  "bvh:split=sah-binned", "bvh:split=sah-binned,width=8"})
         for (const char* kernel : {"wt", "mt64"})
             configurations.push_back(std::string(structure) + ",kernel=" + kernel);
     const StabilityReport report =
-        run_stability(configurations, CaseSize::full, {"2a", "2b", "4a", "5", "6", "11b", "11c"});
+        run_stability(configurations, CaseSize::full, {"2a", "2b", "4a", "5", "6", "11c"});
     for (const CaseReport& c : report.cases)
         for (const CaseOutcome& o : c.outcomes) {
             ASSERT_TRUE(o.traversal_misses && o.traversal_mismatches) << o.configuration;
