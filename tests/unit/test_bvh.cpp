@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <string_view>
 
 #include "agreement.h"
 #include "bvh/bvh.h"
@@ -109,11 +110,12 @@ void expect_identical(const Answers& expected, const Answers& got, std::span<con
 // ---------------------------------------------------------------------------
 // Agreement with brute force on random rays.
 
-/// Brute force's answers, computed once per mesh and kernel (the rays of a
-/// mesh are always the same).
+/// Brute force's answers, computed once per mesh, kernel and set of rays
+/// (keyed by the rays' bytes: two tests may trace different rays).
 const Answers& brute_answers(const std::string& mesh_name, const std::string& kernel, std::span<const Ray> rays) {
     static std::map<std::string, Answers> cache;
-    const std::string key = mesh_name + "/" + kernel;
+    const std::string_view bytes(reinterpret_cast<const char*>(rays.data()), rays.size_bytes());
+    const std::string key = mesh_name + "/" + kernel + "/" + std::to_string(std::hash<std::string_view>{}(bytes));
     auto it = cache.find(key);
     if (it == cache.end())
         it = cache.emplace(key, answers(*make_accelerator("brute:kernel=" + kernel, test_mesh(mesh_name)), rays)).first;
