@@ -4,9 +4,11 @@
 // (node, t_min, t_max) (as pbrt-v3's KdTreeAccel::Intersect).
 #include <bit>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "bvh/huge_page_allocator.h"
+#include "bvh/leaf_triangles.h"
 #include "core/aabb.h"
 #include "core/mesh.h"
 #include "core/stats.h"
@@ -19,7 +21,8 @@ namespace raybench {
 /// inner node (0, 1, 2) or 3 for a leaf; the upper 30 bits hold the index of
 /// an inner node's above child (the below child is always the next node:
 /// depth-first order) or a leaf's triangle count. `payload_` is the split
-/// position (as float bits) or the leaf's offset into the triangle array.
+/// position (as float bits) or the leaf's offset: into `prims` as built, into
+/// the triangle packs in a KdTree.
 ///
 /// An empty child is not stored (SAH trees are mostly empty leaves, and a
 /// visit to one costs a load and a mispredicted branch for nothing): an empty
@@ -109,10 +112,28 @@ template <class Kernel>
 class KdTree {
 public:
     KdTree(const Mesh& mesh, const Spec& spec) : KdTree(mesh, kdtree_build_params(spec)) {}
+    /// Copies each leaf's triangles into a run of packs of four, as the BVH
+    /// keeps them (bvh/triangle_pack.h), and points the leaf at its first
+    /// pack: a leaf test then reads its triangles in one run, not through an
+    /// index per triangle, and Möller–Trumbore tests four at once.
     KdTree(const Mesh& mesh, const KdBuildParams& params) : data_(build_kdtree(mesh, params)) {
-        tris_.reserve(data_.prims.size());
-        for (std::uint32_t p : data_.prims) tris_.push_back(mesh.triangle(p));
-        data_.stats.geometry_bytes = tris_.size() * sizeof(Triangle);
+        std::size_t packs = 0;
+        for (const KdNode& n : data_.nodes)
+            if (n.is_leaf()) packs += packs_for(n.count());
+        TrianglePack padding{};
+        for (std::uint32_t& id : padding.prim) id = TrianglePack::no_prim;
+        packs_.assign(packs, padding);
+        std::uint32_t next = 0;
+        for (KdNode& n : data_.nodes) {
+            if (!n.is_leaf()) continue;
+            for (std::uint32_t i = 0; i < n.count(); ++i) {
+                const std::uint32_t id = data_.prims[n.offset() + i];
+                packs_[next + i / TrianglePack::size].set(int(i % TrianglePack::size), mesh.triangle(id), id);
+            }
+            n = KdNode::leaf(next, n.count());
+            next += packs_for(n.count());
+        }
+        data_.stats.geometry_bytes = packs_.size() * sizeof(TrianglePack);
     }
 
     template <class Count>
@@ -120,8 +141,8 @@ public:
         const typename Kernel::RayData kray = Kernel::prepare(ray);
         Hit best;
         best.t = ray.tmax;
-        traverse(ray, best.t, count, [&](TriangleRange range) {
-            closest_in<Kernel>(kray, range, ray.tmin, best, count);
+        traverse(ray, best.t, count, [&](std::uint32_t first_pack, std::uint32_t n) {
+            closest_in_leaf(kray, first_pack, n, ray.tmin, best, count);
             return false;
         });
         if (!best.found()) best.t = INFINITY;
@@ -132,8 +153,8 @@ public:
     bool any(const Ray& ray, Count& count) const {
         const typename Kernel::RayData kray = Kernel::prepare(ray);
         bool hit = false;
-        traverse(ray, ray.tmax, count, [&](TriangleRange range) {
-            return hit = any_in<Kernel>(kray, range, ray.tmin, ray.tmax, count);
+        traverse(ray, ray.tmax, count, [&](std::uint32_t first_pack, std::uint32_t n) {
+            return hit = any_in_leaf(kray, first_pack, n, ray.tmin, ray.tmax, count);
         });
         return hit;
     }
@@ -143,7 +164,7 @@ public:
 
 private:
     /// Visits the leaves the ray crosses in [tmin, tmax] front to back and
-    /// calls `leaf(range)` on each until it returns true. A cell whose entry
+    /// calls `leaf(first_pack, count)` on each until it returns true. A cell whose entry
     /// distance lies beyond the entry_limit of `tlimit` (the closest hit so
     /// far) is skipped: nothing in it can be closer. Equal distances are still
     /// visited, so the lower-index tie rule sees every candidate. Skipped, not
@@ -220,9 +241,8 @@ private:
                 }
                 if (index != KdNode::none) continue;
             } else {
-                const TriangleRange range{tris_.data() + node.offset(), data_.prims.data() + node.offset(), node.count()};
-                prefetch_lines(range.tris, range.count * sizeof(Triangle));
-                if (leaf(range)) return;
+                prefetch_lines(packs_.data() + node.offset(), packs_for(node.count()) * sizeof(TrianglePack));
+                if (leaf(node.offset(), node.count())) return;
             }
             do {
                 if (top == 0) return;
@@ -234,13 +254,50 @@ private:
         }
     }
 
-    KdTreeData data_;
-    /// A copy of each leaf's triangles in `prims` order, so a leaf test reads
-    /// them in one run and not through an index per triangle: a cache miss
-    /// fewer per leaf on a large mesh (1M bumpy sphere: 23% more rays/s), for
-    /// 36 bytes per reference (2.4 references per triangle there) where one
-    /// copy in mesh order took 36 bytes per triangle.
-    HugeVector<Triangle> tris_;
+    // The leaf loops of LeafTriangles (bvh/leaf_triangles.h) on a leaf's
+    // packs: Möller–Trumbore in float tests a pack at once, every other kernel
+    // takes the shared scalar loop over the same packs.
+    template <class Count>
+    void closest_in_leaf(const typename Kernel::RayData& ray, std::uint32_t first_pack, std::uint32_t n, float tmin,
+                         Hit& best, Count& count) const {
+        if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
+            closest_in<Kernel>(ray, PackedTriangles{packs_.data() + first_pack, n}, tmin, best, count);
+        } else {
+            for (std::uint32_t i = 0; i < n; ++i) count.triangle();
+            const TrianglePack* const end = packs_.data() + first_pack + packs_for(n);
+            for (const TrianglePack* p = packs_.data() + first_pack; p != end; ++p) {
+                // Every lane against best.t at the pack's start, then in turn
+                // through is_closer (a total order): the scalar loop's answer.
+                const PackHits h = intersect(ray, *p, tmin, best.t);
+                for (unsigned m = h.mask; m != 0; m &= m - 1) {
+                    const int lane = std::countr_zero(m);
+                    if (is_closer(h.t[lane], std::int32_t(p->prim[lane]), best))
+                        best = {h.t[lane], std::int32_t(p->prim[lane]), h.u[lane], h.v[lane]};
+                }
+            }
+        }
+    }
+
+    template <class Count>
+    bool any_in_leaf(const typename Kernel::RayData& ray, std::uint32_t first_pack, std::uint32_t n, float tmin,
+                     float tmax, Count& count) const {
+        if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
+            return any_in<Kernel>(ray, PackedTriangles{packs_.data() + first_pack, n}, tmin, tmax, count);
+        } else {
+            for (std::uint32_t i = 0; i < n; ++i) count.triangle();
+            const TrianglePack* const end = packs_.data() + first_pack + packs_for(n);
+            for (const TrianglePack* p = packs_.data() + first_pack; p != end; ++p)
+                if (intersect(ray, *p, tmin, tmax).mask != 0) return true;
+            return false;
+        }
+    }
+
+    KdTreeData data_;  ///< leaves point into `packs_`; `prims` keeps the build's order
+    /// Each leaf's triangles, a copy per reference (2.4 per triangle on the 1M
+    /// bumpy sphere): the copy in leaf order was worth 23% of rays/s there
+    /// over one array in mesh order read through the indices, the packs a
+    /// further 25%.
+    HugeVector<TrianglePack> packs_;
 };
 
 }  // namespace raybench
