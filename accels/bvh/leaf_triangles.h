@@ -39,6 +39,47 @@ inline std::uint32_t packs_for(std::uint32_t triangles) {
     return (triangles + TrianglePack::size - 1) / TrianglePack::size;
 }
 
+/// Updates `best` with any hit among the `count` triangles packed from
+/// `packs` in [tmin, best.t] that is closer by `is_closer`; returns whether
+/// it did. The leaf loop of every structure that stores packs.
+template <class Kernel, class Count>
+bool closest_in_packs(const typename Kernel::RayData& ray, const TrianglePack* packs, std::uint32_t count, float tmin,
+                      Hit& best, Count& counter) {
+    if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
+        return closest_in<Kernel>(ray, PackedTriangles{packs, count}, tmin, best, counter);
+    } else {
+        for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
+        bool found = false;
+        for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p) {
+            // All lanes are tested against the best.t of the pack's start;
+            // taking them in turn through is_closer then gives what the
+            // scalar loop gives (is_closer is a total order on (t, prim)).
+            const PackHits h = intersect(ray, *p, tmin, best.t);
+            for (unsigned m = h.mask; m != 0; m &= m - 1) {
+                const int lane = std::countr_zero(m);
+                if (!is_closer(h.t[lane], std::int32_t(p->prim[lane]), best)) continue;
+                best = {h.t[lane], std::int32_t(p->prim[lane]), h.u[lane], h.v[lane]};
+                found = true;
+            }
+        }
+        return found;
+    }
+}
+
+/// Whether any of the `count` triangles packed from `packs` is hit in [tmin, tmax].
+template <class Kernel, class Count>
+bool any_in_packs(const typename Kernel::RayData& ray, const TrianglePack* packs, std::uint32_t count, float tmin,
+                  float tmax, Count& counter) {
+    if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
+        return any_in<Kernel>(ray, PackedTriangles{packs, count}, tmin, tmax, counter);
+    } else {
+        for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
+        for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p)
+            if (intersect(ray, *p, tmin, tmax).mask != 0) return true;
+        return false;
+    }
+}
+
 class LeafTriangles {
 public:
     LeafTriangles() = default;
@@ -67,46 +108,16 @@ public:
         return {packs_.data() + first_pack, count};
     }
 
-    /// Updates `best` with any hit of the leaf in [tmin, best.t] that is
-    /// closer by `is_closer`; returns whether it did.
+    /// The leaf loops below on the leaf that starts at `first_pack`.
     template <class Kernel, class Count>
     bool closest(const typename Kernel::RayData& ray, std::uint32_t first_pack, std::uint32_t count, float tmin,
                  Hit& best, Count& counter) const {
-        if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
-            return closest_in<Kernel>(ray, leaf(first_pack, count), tmin, best, counter);
-        } else {
-            for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
-            bool found = false;
-            const TrianglePack* const end = packs_.data() + first_pack + packs_for(count);
-            for (const TrianglePack* p = packs_.data() + first_pack; p != end; ++p) {
-                // All lanes are tested against the best.t of the pack's start;
-                // taking them in turn through is_closer then gives what the
-                // scalar loop gives (is_closer is a total order on (t, prim)).
-                const PackHits h = intersect(ray, *p, tmin, best.t);
-                for (unsigned m = h.mask; m != 0; m &= m - 1) {
-                    const int lane = std::countr_zero(m);
-                    if (!is_closer(h.t[lane], std::int32_t(p->prim[lane]), best)) continue;
-                    best = {h.t[lane], std::int32_t(p->prim[lane]), h.u[lane], h.v[lane]};
-                    found = true;
-                }
-            }
-            return found;
-        }
+        return closest_in_packs<Kernel>(ray, pack(first_pack), count, tmin, best, counter);
     }
-
-    /// Whether any triangle of the leaf is hit in [tmin, tmax].
     template <class Kernel, class Count>
     bool any(const typename Kernel::RayData& ray, std::uint32_t first_pack, std::uint32_t count, float tmin,
              float tmax, Count& counter) const {
-        if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
-            return any_in<Kernel>(ray, leaf(first_pack, count), tmin, tmax, counter);
-        } else {
-            for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
-            const TrianglePack* const end = packs_.data() + first_pack + packs_for(count);
-            for (const TrianglePack* p = packs_.data() + first_pack; p != end; ++p)
-                if (intersect(ray, *p, tmin, tmax).mask != 0) return true;
-            return false;
-        }
+        return any_in_packs<Kernel>(ray, pack(first_pack), count, tmin, tmax, counter);
     }
 
     const TrianglePack* pack(std::uint32_t index) const { return packs_.data() + index; }

@@ -72,15 +72,12 @@ struct KdBuildParams {
     KdSplit split = KdSplit::sah;
     std::uint32_t leaf_size = 8;  ///< spatial/median/mom: split nodes with more triangles
     int max_depth = 0;            ///< 0: 8 + 1.3 log2(N), the bound of Wald & Havran
-    /// K_T. Wald & Havran use 15 against K_I = 20; here a traversal step costs
-    /// more than a test of a triangle stored in its leaf (a dependent load and
-    /// an unpredictable branch), and 110 measured best on the 1M bumpy sphere
-    /// with random rays (ct=15 0.38x Embree's rays/s, 70 0.54x, 110 0.56x,
-    /// 150 0.56x, 200 0.55x; no difference at 10K and 100K), with a build
-    /// twice as fast and 40% fewer triangle references.
-    double traversal_cost = 110;
+    double traversal_cost = 15;     ///< K_T
     double intersection_cost = 20;  ///< K_I
     double empty_factor = 0.8;    ///< lambda: the cost of a split with one empty side is scaled by this
+    /// Leaves are priced in blocks of this many triangles, rounded up (the
+    /// leaf_block of the kernel: a pack of four tested at once costs one test).
+    std::uint32_t block = 1;
 };
 
 std::vector<ParamInfo> kdtree_params();
@@ -142,7 +139,7 @@ public:
         Hit best;
         best.t = ray.tmax;
         traverse(ray, best.t, count, [&](std::uint32_t first_pack, std::uint32_t n) {
-            closest_in_leaf(kray, first_pack, n, ray.tmin, best, count);
+            closest_in_packs<Kernel>(kray, packs_.data() + first_pack, n, ray.tmin, best, count);
             return false;
         });
         if (!best.found()) best.t = INFINITY;
@@ -154,7 +151,7 @@ public:
         const typename Kernel::RayData kray = Kernel::prepare(ray);
         bool hit = false;
         traverse(ray, ray.tmax, count, [&](std::uint32_t first_pack, std::uint32_t n) {
-            return hit = any_in_leaf(kray, first_pack, n, ray.tmin, ray.tmax, count);
+            return hit = any_in_packs<Kernel>(kray, packs_.data() + first_pack, n, ray.tmin, ray.tmax, count);
         });
         return hit;
     }
@@ -251,44 +248,6 @@ private:
                 tmin = stack[top].tmin;
                 tmax = stack[top].tmax;
             } while (tmin > entry_limit(tlimit));
-        }
-    }
-
-    // The leaf loops of LeafTriangles (bvh/leaf_triangles.h) on a leaf's
-    // packs: Möller–Trumbore in float tests a pack at once, every other kernel
-    // takes the shared scalar loop over the same packs.
-    template <class Count>
-    void closest_in_leaf(const typename Kernel::RayData& ray, std::uint32_t first_pack, std::uint32_t n, float tmin,
-                         Hit& best, Count& count) const {
-        if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
-            closest_in<Kernel>(ray, PackedTriangles{packs_.data() + first_pack, n}, tmin, best, count);
-        } else {
-            for (std::uint32_t i = 0; i < n; ++i) count.triangle();
-            const TrianglePack* const end = packs_.data() + first_pack + packs_for(n);
-            for (const TrianglePack* p = packs_.data() + first_pack; p != end; ++p) {
-                // Every lane against best.t at the pack's start, then in turn
-                // through is_closer (a total order): the scalar loop's answer.
-                const PackHits h = intersect(ray, *p, tmin, best.t);
-                for (unsigned m = h.mask; m != 0; m &= m - 1) {
-                    const int lane = std::countr_zero(m);
-                    if (is_closer(h.t[lane], std::int32_t(p->prim[lane]), best))
-                        best = {h.t[lane], std::int32_t(p->prim[lane]), h.u[lane], h.v[lane]};
-                }
-            }
-        }
-    }
-
-    template <class Count>
-    bool any_in_leaf(const typename Kernel::RayData& ray, std::uint32_t first_pack, std::uint32_t n, float tmin,
-                     float tmax, Count& count) const {
-        if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
-            return any_in<Kernel>(ray, PackedTriangles{packs_.data() + first_pack, n}, tmin, tmax, count);
-        } else {
-            for (std::uint32_t i = 0; i < n; ++i) count.triangle();
-            const TrianglePack* const end = packs_.data() + first_pack + packs_for(n);
-            for (const TrianglePack* p = packs_.data() + first_pack; p != end; ++p)
-                if (intersect(ray, *p, tmin, tmax).mask != 0) return true;
-            return false;
         }
     }
 
