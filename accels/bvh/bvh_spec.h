@@ -32,10 +32,7 @@ inline BvhSplit bvh_split(const Spec& spec) {
 }
 
 inline BuildParams bvh_build_params(const Spec& spec) {
-    // Möller–Trumbore in float tests a leaf a pack at a time (leaf_triangles.h):
-    // the SAH prices its leaves so; every other kernel tests one by one.
-    const std::uint32_t block = spec.kernel() == KernelKind::mt ? std::uint32_t(TrianglePack::size) : 1;
-    return {std::uint32_t(spec.get_int("leaf")), std::uint32_t(spec.get_int("bins")), block};
+    return {std::uint32_t(spec.get_int("leaf")), std::uint32_t(spec.get_int("bins")), leaf_block(spec.kernel())};
 }
 
 inline bool bvh_robust(const Spec& spec) { return spec.get("robust") == "1"; }

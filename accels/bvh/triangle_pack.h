@@ -13,6 +13,7 @@
 
 #include "bvh/lanes.h"
 #include "core/mesh.h"
+#include "kernels/kernel.h"
 #include "kernels/moller_trumbore.h"
 
 namespace raybench {
@@ -82,6 +83,14 @@ struct PackHits {
                      (h.t >= splat<4>(tmin)) & (h.t <= splat<4>(tmax));
     h.mask = lane_mask<4>(hit);
     return h;
+}
+
+/// How many triangles a leaf loop tests at once with `kernel`: a pack for
+/// Möller–Trumbore in float, one for every other kernel (which loops over the
+/// packs' lanes). The SAH builders price a leaf in such blocks (Embree's
+/// blocked SAH), so a tree is built for the leaf test it will get.
+inline std::uint32_t leaf_block(KernelKind kernel) {
+    return kernel == KernelKind::mt ? std::uint32_t(TrianglePack::size) : 1;
 }
 
 }  // namespace raybench

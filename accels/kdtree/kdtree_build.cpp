@@ -16,8 +16,7 @@ std::vector<ParamInfo> kdtree_params() {
         kernel_param(),
         {"leaf", "8", "spatial/median/mom: largest leaf before a split is forced", {}, N::integer, 1, 1 << 20},
         {"depth", "0", "maximum depth, 0 = 8 + 1.3 log2(N)", {}, N::integer, 0, kd_depth_limit},
-        {"ct", "110", "sah: cost of a traversal step K_T (Wald & Havran: 15; 110 measured fastest here)", {}, N::real,
-         0, 1e6},
+        {"ct", "15", "sah: cost of a traversal step K_T", {}, N::real, 0, 1e6},
         {"ci", "20", "sah: cost of a triangle test K_I", {}, N::real, 1e-6, 1e6},
         {"empty", "0.8", "sah: factor lambda on the cost of a split with an empty side", {}, N::real, 0, 1},
     };
@@ -35,6 +34,7 @@ KdBuildParams kdtree_build_params(const Spec& spec) {
     p.traversal_cost = spec.get_real("ct");
     p.intersection_cost = spec.get_real("ci");
     p.empty_factor = spec.get_real("empty");
+    p.block = leaf_block(spec.kernel());
     return p;
 }
 

@@ -199,7 +199,7 @@ private:
                     const double p_left = left.half_area() / area, p_right = right.half_area() / area;
                     const auto cost = [&](std::size_t nl, std::size_t nr) {
                         const double c = params_.traversal_cost +
-                                         params_.intersection_cost * (p_left * double(nl) + p_right * double(nr));
+                                         params_.intersection_cost * (p_left * blocks(nl) + p_right * blocks(nr));
                         return (nl == 0 || nr == 0) ? params_.empty_factor * c : c;
                     };
                     const double with_left = cost(n_left + planar, n_right);
@@ -274,9 +274,12 @@ private:
         return {n_left, n_right};
     }
 
+    /// What testing n triangles costs, in triangle tests (KdBuildParams::block).
+    double blocks(std::size_t n) const { return double((n + params_.block - 1) / params_.block); }
+
     void build(const AxisEvents& events, const AABB& cell, std::size_t n, int depth) {
         const Plane plane = depth < max_depth_ && cell.half_area() > 0 ? find_plane(events, cell, n) : Plane{};
-        if (!(plane.cost < params_.intersection_cost * double(n))) return make_leaf(events[0]);
+        if (!(plane.cost < params_.intersection_cost * blocks(n))) return make_leaf(events[0]);
 
         classify(events[plane.axis], plane);
         AABB left_cell = cell, right_cell = cell;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "agreement.h"
@@ -203,7 +204,8 @@ Mesh flat_grid();
 /// The SAH cost of splitting `cell` at `pos` on `axis`, counted by brute force
 /// over the triangles' bounds (at the root a triangle's part in the cell is
 /// the whole triangle), in double precision: Wald & Havran's equation 5 with
-/// the triangles lying in the plane on the cheaper side.
+/// the triangles lying in the plane on the cheaper side, each side's
+/// triangles priced in blocks of p.block (rounded up).
 double brute_force_split_cost(std::span<const AABB> boxes, const AABB& cell, int axis, float pos,
                               const KdBuildParams& p) {
     std::size_t left = 0, right = 0, in_plane = 0;
@@ -220,9 +222,10 @@ double brute_force_split_cost(std::span<const AABB> boxes, const AABB& cell, int
     below[axis] = double(pos) - double(cell.lo[axis]);
     above[axis] = double(cell.hi[axis]) - double(pos);
     const double area = half_area(Vec3d(cell.extent()));
+    const auto blocks = [&](std::size_t n) { return std::ceil(double(n) / double(p.block)); };
     const auto cost = [&](std::size_t nl, std::size_t nr) {
-        const double c = p.traversal_cost + p.intersection_cost * (half_area(below) / area * double(nl) +
-                                                                   half_area(above) / area * double(nr));
+        const double c = p.traversal_cost + p.intersection_cost * (half_area(below) / area * blocks(nl) +
+                                                                   half_area(above) / area * blocks(nr));
         return nl == 0 || nr == 0 ? p.empty_factor * c : c;
     };
     return std::min(cost(left + in_plane, right), cost(left, right + in_plane));
@@ -233,7 +236,7 @@ TEST(KdTree, SahRootSplitIsTheCheapestCandidatePlane) {
     meshes.push_back({"flat", flat_grid()});
     meshes.push_back({"city", generate("city", 1000, 6, {})});  // axis-aligned faces: planar events inside the cell
     for (const NamedMesh& m : meshes) {
-        for (const char* costs : {"", ",ct=1,ci=1", ",empty=1"}) {
+        for (const char* costs : {"", ",ct=1,ci=1", ",empty=1", ",kernel=wt"}) {
             SCOPED_TRACE(m.name + costs);
             const KdBuildParams params = kdtree_build_params(parse_spec(std::string("kdtree:split=sah") + costs));
             const KdTreeData tree = build_kdtree(m.mesh, params);
@@ -249,7 +252,9 @@ TEST(KdTree, SahRootSplitIsTheCheapestCandidatePlane) {
                             cheapest = std::min(cheapest, brute_force_split_cost(boxes, tree.bounds, axis, pos, params));
             const double chosen = brute_force_split_cost(boxes, tree.bounds, root.axis(), root.split(), params);
             EXPECT_LE(chosen, cheapest * (1 + 1e-6)) << "axis " << root.axis() << " at " << root.split();
-            EXPECT_LT(cheapest, params.intersection_cost * double(boxes.size()));  // so the root was split
+            EXPECT_EQ(params.block, std::string(costs) == ",kernel=wt" ? 1u : 4u);  // mt tests four at once
+            // So the root was split.
+            EXPECT_LT(cheapest, params.intersection_cost * std::ceil(double(boxes.size()) / double(params.block)));
         }
     }
 }
