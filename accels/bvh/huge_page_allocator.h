@@ -5,7 +5,7 @@
 // allocates its BVH the same way, so the comparison is like for like.
 #include <sys/mman.h>
 
-#include <cstdlib>
+#include <cstdint>
 #include <memory>
 #include <new>
 #include <vector>
@@ -24,21 +24,35 @@ struct HugePageAllocator {
     template <class U>
     HugePageAllocator(const HugePageAllocator<U>&) {}
 
+    /// Large arrays get fresh memory from mmap, aligned to a huge page and
+    /// advised before anything touches it. (From the heap, aligned_alloc
+    /// hands back memory already faulted in as 4 KiB pages, and the advice
+    /// then rarely takes: a kd-tree's arrays inside `raybench bench` had no
+    /// huge page at all, the same arrays in a fresh process 293 MB of them.)
     T* allocate(std::size_t n) {
         const std::size_t bytes = n * sizeof(T);
         if (bytes < huge_page) return static_cast<T*>(::operator new(bytes, cache_line));
-        const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
-        void* p = std::aligned_alloc(huge_page, rounded);
-        if (!p) throw std::bad_alloc();
-        madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure leaves normal pages
-        return static_cast<T*>(p);
+        const std::size_t size = rounded(bytes);
+        // Over-allocate by one huge page, then give back what lies outside
+        // the aligned run.
+        void* raw = mmap(nullptr, size + huge_page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (raw == MAP_FAILED) throw std::bad_alloc();
+        const std::uintptr_t begin = std::uintptr_t(raw), aligned = (begin + huge_page - 1) / huge_page * huge_page;
+        if (aligned > begin) munmap(raw, aligned - begin);
+        if (const std::uintptr_t tail = begin + size + huge_page - (aligned + size); tail > 0)
+            munmap(reinterpret_cast<void*>(aligned + size), tail);
+        madvise(reinterpret_cast<void*>(aligned), size, MADV_HUGEPAGE);  // advice only: failure leaves normal pages
+        return reinterpret_cast<T*>(aligned);
     }
     void deallocate(T* p, std::size_t n) {
         if (n * sizeof(T) < huge_page) return ::operator delete(p, cache_line);
-        std::free(p);
+        munmap(p, rounded(n * sizeof(T)));
     }
     template <class U>
     bool operator==(const HugePageAllocator<U>&) const { return true; }
+
+private:
+    static std::size_t rounded(std::size_t bytes) { return (bytes + huge_page - 1) / huge_page * huge_page; }
 };
 
 /// The array type of the big per-structure arrays (nodes, triangles).
