@@ -7,6 +7,7 @@
 #include <bit>
 #include <span>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "bvh/builder.h"
@@ -80,29 +81,44 @@ bool any_in_packs(const typename Kernel::RayData& ray, const TrianglePack* packs
     }
 }
 
+/// Copies every leaf's triangles into packs, leaf after leaf, four to a
+/// pack and the last one padded (zero-area lanes with no_prim), and points
+/// each leaf at its first pack. `run(node)` is the node's (first index into
+/// `ids`, count), the count 0 for an inner node; `point(node, first_pack)`
+/// repoints a leaf. The BVH and the kd-tree store their leaves so.
+template <class Node, class Run, class Point>
+HugeVector<TrianglePack> pack_leaves(const Mesh& mesh, std::span<Node> nodes, std::span<const std::uint32_t> ids,
+                                     Run&& run, Point&& point) {
+    std::size_t total = 0;
+    for (const Node& n : nodes) total += packs_for(run(n).second);
+    TrianglePack padding{};
+    for (std::uint32_t& id : padding.prim) id = TrianglePack::no_prim;
+    HugeVector<TrianglePack> packs(total, padding);
+    std::uint32_t next = 0;
+    for (Node& n : nodes) {
+        const auto [first, count] = run(n);
+        if (count == 0) continue;
+        for (std::uint32_t i = 0; i < count; ++i) {
+            const std::uint32_t id = ids[first + i];
+            packs[next + i / TrianglePack::size].set(int(i % TrianglePack::size), mesh.triangle(id), id);
+        }
+        point(n, next);
+        next += packs_for(count);
+    }
+    return packs;
+}
+
 class LeafTriangles {
 public:
     LeafTriangles() = default;
     /// Packs each leaf of `tree` (its run of `tree.order`) and points the
     /// leaf at its first pack: afterwards a leaf's `index` is a pack index.
-    LeafTriangles(const Mesh& mesh, BuiltTree& tree) {
-        std::size_t packs = 0;
-        for (const BvhNode& n : tree.nodes) packs += packs_for(n.count);  // inner nodes and slot 1 count 0
-        TrianglePack padding{};
-        for (std::uint32_t& id : padding.prim) id = TrianglePack::no_prim;
-        packs_.assign(packs, padding);
-        std::uint32_t next = 0;
-        for (BvhNode& n : tree.nodes) {
-            if (!n.is_leaf()) continue;
-            for (std::uint32_t i = 0; i < n.count; ++i) {
-                const std::uint32_t id = tree.order[n.index + i];
-                packs_[next + i / TrianglePack::size].set(int(i % TrianglePack::size), mesh.triangle(id), id);
-            }
-            n.index = next;
-            next += packs_for(n.count);
-            triangles_ += n.count;
-        }
-    }
+    LeafTriangles(const Mesh& mesh, BuiltTree& tree)
+        : packs_(pack_leaves(
+              mesh, std::span<BvhNode>(tree.nodes), tree.order,
+              [](const BvhNode& n) { return std::pair{n.index, n.count}; },  // an inner node counts 0
+              [](BvhNode& n, std::uint32_t first_pack) { n.index = first_pack; })),
+          triangles_(tree.order.size()) {}
 
     PackedTriangles leaf(std::uint32_t first_pack, std::uint32_t count) const {
         return {packs_.data() + first_pack, count};

@@ -114,22 +114,10 @@ public:
     /// pack: a leaf test then reads its triangles in one run, not through an
     /// index per triangle, and Möller–Trumbore tests four at once.
     KdTree(const Mesh& mesh, const KdBuildParams& params) : data_(build_kdtree(mesh, params)) {
-        std::size_t packs = 0;
-        for (const KdNode& n : data_.nodes)
-            if (n.is_leaf()) packs += packs_for(n.count());
-        TrianglePack padding{};
-        for (std::uint32_t& id : padding.prim) id = TrianglePack::no_prim;
-        packs_.assign(packs, padding);
-        std::uint32_t next = 0;
-        for (KdNode& n : data_.nodes) {
-            if (!n.is_leaf()) continue;
-            for (std::uint32_t i = 0; i < n.count(); ++i) {
-                const std::uint32_t id = data_.prims[n.offset() + i];
-                packs_[next + i / TrianglePack::size].set(int(i % TrianglePack::size), mesh.triangle(id), id);
-            }
-            n = KdNode::leaf(next, n.count());
-            next += packs_for(n.count());
-        }
+        packs_ = pack_leaves(
+            mesh, std::span<KdNode>(data_.nodes.data(), data_.nodes.size()), data_.prims,
+            [](const KdNode& n) { return n.is_leaf() ? std::pair{n.offset(), n.count()} : std::pair{0u, 0u}; },
+            [](KdNode& n, std::uint32_t first_pack) { n = KdNode::leaf(first_pack, n.count()); });
         data_.stats.geometry_bytes = packs_.size() * sizeof(TrianglePack);
     }
 
