@@ -11,12 +11,16 @@ add_library(accels STATIC
   kdtree/spatial_median_builder.cpp
   kdtree/sah_builder.cpp
   external/embree_accel.cpp
-  external/cgal_accel.cpp
 )
 target_include_directories(accels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(accels PUBLIC TBB::tbb)
-# Header-only CGAL 5.5; it brings GMP and MPFR for epeck. Private: only
-# external/cgal_accel.cpp includes it.
-target_link_libraries(accels PRIVATE CGAL::CGAL)
+# Header-only CGAL 5.5; it brings GMP and MPFR for epeck. Only
+# external/cgal_accel.cpp includes it, and only it is compiled with what CGAL
+# asks of its users (-frounding-math, which would otherwise also stop GCC from
+# folding the float constants of every traversal loop).
+add_library(accels_cgal OBJECT external/cgal_accel.cpp)
+target_include_directories(accels_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(accels_cgal PRIVATE CGAL::CGAL TBB::tbb)
+target_link_libraries(accels PRIVATE accels_cgal $<LINK_ONLY:CGAL::CGAL>)
 # Embree's headers stay private to external/embree_accel.cpp.
 target_link_libraries(accels PRIVATE embree)
