@@ -20,8 +20,7 @@ using Lanes = typename LanesOf<W>::type;
 
 /// `x` in every lane: one broadcast. Written as an integer OR with zero,
 /// which GCC folds away: `Lanes<W>{} + x` is an addition it must keep (-0 + 0
-/// is +0, and the project builds with -frounding-math), and a vector built
-/// lane by lane costs an instruction per lane.
+/// is +0), and a vector built lane by lane costs an instruction per lane.
 template <int W>
 [[gnu::always_inline]] inline Lanes<W> splat(float x) {
     return (Lanes<W>)(typename LanesOf<W>::bits{} | std::bit_cast<std::int32_t>(x));

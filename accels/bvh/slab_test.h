@@ -56,8 +56,6 @@ struct SlabRay {
 template <bool Robust, int W>
 [[gnu::always_inline]] inline auto slab_test(const SlabRay<W>& r, const BoxLanes<W>& box, Lanes<W> tmin,
                                              Lanes<W> tmax, Lanes<W>& tnear) {
-    // A constant: under -frounding-math GCC would divide at every node.
-    constexpr float robust_scale = 1 + 2 * gamma_bound(3);
     Lanes<W> t0 = tmin, t1 = tmax;
     for (int a = 0; a < 3; ++a) {
         const Lanes<W> tn = (SlabRay<W>::plane(box, r.near[a]) - r.org[a]) * r.inv_dir[a];

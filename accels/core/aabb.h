@@ -40,13 +40,18 @@ constexpr float gamma_bound(int n) {
     return (float(n) * eps) / (1 - float(n) * eps);
 }
 
+/// Ize 2013's factor on a far distance, 1 + 2 gamma(3): it bounds the rounding
+/// of a slab distance (a subtraction, a multiplication, and the reciprocal of
+/// the direction), so a box or cell the ray truly crosses is never culled.
+inline constexpr float robust_scale = 1 + 2 * gamma_bound(3);
+
 /// The largest computed entry distance at which a box or cell may still hold
 /// a hit at `t`. Entry distances carry up to gamma(3) relative rounding (Ize
 /// 2013), so a box that touches the closest hit (a vertex on its face) can be
 /// computed as entered a few ulps beyond it, and it may hold a hit at the same
 /// t that the lower-index tie rule prefers. Closest-hit pruning that compares
 /// against this limit keeps every structure's answer equal to brute force's.
-inline float entry_limit(float t) { return t * (1 + 2 * gamma_bound(3)); }
+inline float entry_limit(float t) { return t * robust_scale; }
 
 /// What a box traversal needs of a ray, computed once per ray.
 ///
@@ -83,7 +88,7 @@ inline bool slab_intersect(const BoxRay& r, const AABB& box, float tmin, float t
         float tn = (box.lo[a] - r.org[a]) * r.inv_dir[a];
         float tf = (box.hi[a] - r.org[a]) * r.inv_dir[a];
         if (r.inv_dir[a] < 0) std::swap(tn, tf);
-        if constexpr (Robust) tf *= 1 + 2 * gamma_bound(3);
+        if constexpr (Robust) tf *= robust_scale;
         t0 = max_ignoring_nan(t0, tn);
         t1 = min_ignoring_nan(t1, tf);
     }

@@ -199,7 +199,7 @@ private:
                 // the second cell starts and, scaled, where the first one ends.
                 const int a = node.axis();
                 const float t_split = (node.split() - org[a]) * inv_dir[a];
-                const float t_split_far = t_split * (1 + 2 * gamma_bound(3));
+                const float t_split_far = t_split * robust_scale;
                 const std::uint32_t below = node.below_child(index), above = node.above_child();
                 // The next node (the below child, or the above one when below
                 // is empty) is most often in the same cache line; the above
