@@ -20,6 +20,17 @@ CGAL_MESHES = {
 }
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Under CI=true nothing skips: a test that cannot run fails, saying why."""
+    outcome = yield
+    report = outcome.get_result()
+    if os.environ.get("CI") == "true" and report.skipped and not hasattr(report, "wasxfail"):
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
+        report.outcome = "failed"
+        report.longrepr = f"skipped under CI=true, which must run every test: {reason}"
+
+
 @pytest.fixture(scope="session")
 def raybench_bin():
     path = Path(os.environ.get("RAYBENCH_BIN", REPO / "build" / "bin" / "raybench"))
