@@ -29,7 +29,7 @@ void add_stability(CLI::App& app) {
         "stability", "Run the numerical-stability catalogue on every configuration and print the table");
     cmd->add_option("--accel", o->accels,
                     "accelerator spec, repeatable (default: every in-house structure x mt, wt, mt64; embree "
-                    "robust=0 and 1; cgal)");
+                    "robust=0 and 1 on every ISA this CPU has; cgal)");
     cmd->add_option("--out", o->out, "also write the results as JSON");
     cmd->add_option("--size", o->size, "small (seconds, for tests) or full")->capture_default_str()->check(
         CLI::IsMember({"small", "full"}));

@@ -8,6 +8,7 @@
 
 #include "accelerator.h"
 #include "accuracy.h"
+#include "external/embree_accel.h"
 #include "trace.h"
 
 namespace raybench {
@@ -172,8 +173,17 @@ std::vector<std::string> default_stability_configurations() {
             const std::string s = structure;
             out.push_back(s + (s.find(':') == std::string::npos ? ":" : ",") + "kernel=" + kernel);
         }
-    for (const char* external : {"embree:quality=medium,robust=0", "embree:quality=medium,robust=1", "cgal"})
-        out.push_back(external);
+    // Embree's kernels differ by instruction set (its t at an interval's end,
+    // its leaks), so it runs on each one this CPU has: native (the widest),
+    // then every narrower one by name.
+    std::vector<std::string> isas = embree_supported_isas();
+    if (!isas.empty()) isas.pop_back();
+    isas.insert(isas.begin(), "native");
+    for (const std::string& isa : isas)
+        for (const char* robust : {"0", "1"})
+            out.push_back(std::string("embree:quality=medium,robust=") + robust +
+                          (isa == "native" ? "" : ",isa=" + isa));
+    out.push_back("cgal");
     return out;
 }
 

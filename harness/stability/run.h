@@ -13,7 +13,7 @@ namespace raybench {
 
 /// Every in-house structure at its defaults (the BVH with robust and with
 /// plain slabs) with each float and double kernel, then Embree plain and
-/// robust, and CGAL.
+/// robust on every instruction set this CPU has (native first), and CGAL.
 std::vector<std::string> default_stability_configurations();
 
 /// What one configuration did on one case.

@@ -26,9 +26,10 @@ std::vector<std::string> registered_names() {
 /// limitations of the external engines).
 bool breaks_ties_by_index(const std::string& name) { return name != "embree" && name != "cgal"; }
 
-/// Embree's fast (non-robust) triangle test rejects a hit at exactly tnear;
-/// its robust mode, like every other structure, includes both ends. The
-/// stability catalogue (case 14) measures it; here it is the one exception.
+/// Embree's fast (non-robust) triangle test, the registry's default, rejects
+/// a hit at exactly tnear on every ISA: the one exception. How its robust
+/// test treats the ends depends on the ISA (test_embree measures it, and the
+/// stability catalogue's case 14 for every `isa=`).
 bool includes_tmin(const std::string& spec) { return spec != "embree"; }
 
 class EveryAccelerator : public ::testing::TestWithParam<std::string> {
@@ -97,20 +98,22 @@ TEST_P(EveryAccelerator, ZeroAreaTrianglesAreNeverHit) {
 }
 
 TEST_P(EveryAccelerator, TiesGoToTheLowerPrimitiveIndex) {
-    if (!breaks_ties_by_index(GetParam())) GTEST_SKIP() << GetParam() << " cannot order equal-t hits by index";
-    // The same triangle three times, and a ray exactly on the quad's diagonal.
+    // The same triangle three times, and a ray exactly on the quad's diagonal:
+    // the external engines answer one of the tied primitives, every in-house
+    // structure the lowest.
     const Mesh dup({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}, {1, 2, 0}, {0, 1, 2}});
-    EXPECT_EQ(closest(dup, Ray{{0.2f, 0.2f, 1}, {0, 0, -1}}).prim, 0);
-    EXPECT_EQ(closest(quad, Ray{{0.5f, 0.5f, 1}, {0, 0, -1}}).prim, 0);
-}
-
-TEST(Embree, RobustModeIncludesTmin) {
-    // The exception above is Embree's fast mode only.
-    const auto accel = make_accelerator("embree:robust=1", quad);
-    const Ray r{{0.3f, 0.6f, 1}, {0, 0, -1}, 1.0f, INFINITY};
-    Hit h;
-    accel->intersect(std::span(&r, 1), std::span(&h, 1));
-    EXPECT_TRUE(h.found());
+    const Hit on_dup = closest(dup, Ray{{0.2f, 0.2f, 1}, {0, 0, -1}}),
+              on_diagonal = closest(quad, Ray{{0.5f, 0.5f, 1}, {0, 0, -1}});
+    ASSERT_TRUE(on_dup.found() && on_diagonal.found());
+    EXPECT_FLOAT_EQ(on_dup.t, 1.0f);
+    EXPECT_FLOAT_EQ(on_diagonal.t, 1.0f);
+    if (breaks_ties_by_index(GetParam())) {
+        EXPECT_EQ(on_dup.prim, 0);
+        EXPECT_EQ(on_diagonal.prim, 0);
+    } else {
+        EXPECT_TRUE(on_dup.prim >= 0 && on_dup.prim <= 2) << on_dup.prim;
+        EXPECT_TRUE(on_diagonal.prim == 0 || on_diagonal.prim == 1) << on_diagonal.prim;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryAccelerator, ::testing::ValuesIn(registered_names()),

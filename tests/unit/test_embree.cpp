@@ -1,7 +1,11 @@
 // The Embree adapter against the double-precision brute-force reference and
-// against closed-form answers: every build quality, robust flag and ray API.
+// against closed-form answers: every build quality, robust flag and ray API,
+// on every instruction set Embree can use on this CPU (`isa=`). Its kernels
+// differ by ISA, so these tests assert only what holds for all of them; what
+// differs (the robust test at the interval's ends) is measured and printed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -23,6 +27,31 @@ using raybench::testing::expect_only_edge_disagreements;
 using raybench::testing::hits_agree;
 
 const char* const apis[] = {"single", "stream", "packet"};
+
+/// sse2 ... the widest this CPU has, then `native`.
+const std::vector<std::string>& isas() {
+    static const std::vector<std::string> all = [] {
+        std::vector<std::string> v = embree_supported_isas();
+        v.push_back("native");
+        return v;
+    }();
+    return all;
+}
+
+/// Every ISA x ray API: the variants each closed-form test runs on.
+struct Variant {
+    std::string isa;
+    std::string api;
+    std::string spec(const std::string& more = "") const {
+        return "embree:isa=" + isa + ",api=" + api + (more.empty() ? "" : "," + more);
+    }
+};
+std::vector<Variant> variants() {
+    std::vector<Variant> v;
+    for (const std::string& isa : isas())
+        for (const char* api : apis) v.push_back({isa, api});
+    return v;
+}
 
 // --- meshes built here, so the test depends on nothing but the core --------
 
@@ -133,8 +162,8 @@ const std::vector<Scene>& scenes() {
     return all;
 }
 
-std::string embree_spec(const std::string& quality, const std::string& robust, const std::string& api) {
-    return "embree:quality=" + quality + ",robust=" + robust + ",api=" + api;
+std::string embree_spec(const std::string& quality, const std::string& robust, const Variant& variant) {
+    return variant.spec("quality=" + quality + ",robust=" + robust);
 }
 
 /// The point a hit names through its barycentrics, against the point on the
@@ -149,13 +178,14 @@ double hit_point_error(const Mesh& mesh, const Ray& ray, const Hit& hit) {
 
 // --- agreement with brute:kernel=mt64 -----------------------------------
 
-class EmbreeAgreement : public ::testing::TestWithParam<std::tuple<const char*, const char*, const char*>> {};
+class EmbreeAgreement
+    : public ::testing::TestWithParam<std::tuple<const char*, const char*, const char*, std::string>> {};
 
 TEST_P(EmbreeAgreement, ClosestAndAnyAgreeWithBruteForceDouble) {
-    const auto [quality, robust, api] = GetParam();
+    const auto [quality, robust, api, isa] = GetParam();
     for (const Scene& scene : scenes()) {
         SCOPED_TRACE(scene.name);
-        const auto embree = make_accelerator(embree_spec(quality, robust, api), scene.mesh);
+        const auto embree = make_accelerator(embree_spec(quality, robust, {isa, api}), scene.mesh);
         std::vector<Hit> got(scene.rays.size());
         std::vector<std::uint8_t> occluded(scene.rays.size());
         embree->intersect(scene.rays, got);
@@ -191,10 +221,12 @@ TEST_P(EmbreeAgreement, ClosestAndAnyAgreeWithBruteForceDouble) {
 
 INSTANTIATE_TEST_SUITE_P(AllVariants, EmbreeAgreement,
                          ::testing::Combine(::testing::Values("low", "medium", "high"), ::testing::Values("0", "1"),
-                                            ::testing::ValuesIn(apis)),
+                                            ::testing::ValuesIn(apis), ::testing::ValuesIn(isas())),
                          [](const auto& info) {
+                             std::string isa = std::get<3>(info.param);
+                             std::erase(isa, '.');
                              return std::string(std::get<0>(info.param)) + "_robust" + std::get<1>(info.param) +
-                                    "_" + std::get<2>(info.param);
+                                    "_" + std::get<2>(info.param) + "_" + isa;
                          });
 
 // --- closed-form answers --------------------------------------------------
@@ -208,9 +240,9 @@ TEST(Embree, BarycentricsAreTheWeightsOfVertices1And2) {
     const float weights[][2] = {{0.25f, 0.5f}, {0.5f, 0.125f}, {0.125f, 0.75f}};
     std::vector<Ray> rays;
     for (const auto& w : weights) rays.push_back({{2 * w[0], 4 * w[1], 3}, {0, 0, -1}});
-    for (const char* api : apis) {
-        SCOPED_TRACE(api);
-        const auto embree = make_accelerator(std::string("embree:api=") + api, mesh);
+    for (const Variant& variant : variants()) {
+        SCOPED_TRACE(variant.spec());
+        const auto embree = make_accelerator(variant.spec(), mesh);
         std::vector<Hit> hits(rays.size());
         embree->intersect(rays, hits);
         for (std::size_t i = 0; i < rays.size(); ++i) {
@@ -222,10 +254,21 @@ TEST(Embree, BarycentricsAreTheWeightsOfVertices1And2) {
     }
 }
 
-// A hit at exactly tmax counts. One at exactly tmin counts only with
-// robust=1: Embree's fast triangle test takes t > tnear (raybench's
-// convention includes both ends).
-TEST(Embree, IntervalEndsTmaxIncludedTminOnlyWhenRobust) {
+std::string fmt_t(float t) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, " %a", double(t));
+    return buf;
+}
+
+// The ends of the interval, on a hit at exactly t = 1. On every ISA a hit
+// strictly inside counts, one past either end does not, a hit at exactly
+// tmax counts, and at exactly tmin the fast test never counts (raybench's
+// convention includes both ends). The rest differs by ISA -- measured with
+// Embree 3.13.5: the AVX-512 kernels report t = 1 exactly, the SSE, AVX and
+// AVX2 kernels one ulp below it (0x1.fffffep-1), so in robust mode the
+// AVX-512 kernels count the ray whose tmin is t and the others the ray whose
+// tmax is one ulp short. Those two rays are printed with their t, not asserted.
+TEST(Embree, IntervalEndsOnEveryIsa) {
     const Mesh mesh = plane_triangle();
     const Ray base{{0.5f, 0.25f, 0}, {0, 0, 1}};  // hits at t = 1 exactly
     const auto with = [&](float tmin, float tmax) {
@@ -234,25 +277,32 @@ TEST(Embree, IntervalEndsTmaxIncludedTminOnlyWhenRobust) {
         r.tmax = tmax;
         return r;
     };
-    const std::vector<Ray> rays = {with(0, 1), with(0, std::nextafter(1.0f, 0.0f)), with(1, 1),
-                                   with(std::nextafter(1.0f, 0.0f), 2), with(std::nextafter(1.0f, 2.0f), 2)};
-    for (const char* robust : {"0", "1"})
-        for (const char* api : apis) {
-            SCOPED_TRACE(std::string(api) + " robust=" + robust);
-            // Only the robust test includes t == tnear (ray 2: tmin = tmax = t).
-            const std::vector<std::uint8_t> expected = {1, 0, robust[0] == '1', 1, 0};
-            const auto embree = make_accelerator(embree_spec("medium", robust, api), mesh);
+    const float below = std::nextafter(1.0f, 0.0f), above = std::nextafter(1.0f, 2.0f);
+    const std::vector<Ray> rays = {with(0, 1), with(0, below), with(1, 1), with(below, 2), with(above, 2)};
+    // -1: differs by ISA in robust mode (ray 1: tmax one ulp short; ray 2: tmin = t).
+    const std::vector<int> fast = {1, 0, 0, 1, 0}, robust = {1, -1, -1, 1, 0};
+    for (const char* mode : {"0", "1"})
+        for (const Variant& variant : variants()) {
+            const std::string spec = embree_spec("medium", mode, variant);
+            SCOPED_TRACE(spec);
+            const std::vector<int>& expected = mode[0] == '1' ? robust : fast;
+            const auto embree = make_accelerator(spec, mesh);
             std::vector<Hit> hits(rays.size());
             std::vector<std::uint8_t> occluded(rays.size());
             embree->intersect(rays, hits);
             embree->occluded(rays, occluded);
+            std::string seen;
             for (std::size_t i = 0; i < rays.size(); ++i) {
-                EXPECT_EQ(hits[i].found(), expected[i] != 0) << "ray " << i;
-                EXPECT_EQ(occluded[i], expected[i]) << "ray " << i;
-                if (hits[i].found()) {
-                    EXPECT_EQ(hits[i].t, 1.0f);
+                seen += hits[i].found() ? fmt_t(hits[i].t) : std::string("-");
+                EXPECT_EQ(occluded[i], hits[i].found() ? 1 : 0) << "ray " << i << ": any and closest agree";
+                if (expected[i] >= 0) {
+                    EXPECT_EQ(hits[i].found(), expected[i] != 0) << "ray " << i;
+                }
+                if (hits[i].found()) {  // within an ulp of the exact t on every ISA
+                    EXPECT_LE(std::abs(hits[i].t - 1.0f), 0x1p-23f) << "ray " << i << fmt_t(hits[i].t);
                 }
             }
+            std::printf("  %-50s hits of [0,1] [0,1-] [1,1] [1-,2] [1+,2]: %s\n", spec.c_str(), seen.c_str());
         }
 }
 
@@ -261,9 +311,9 @@ TEST(Embree, NegativeTminFindsHitsBehindTheOrigin) {
     const std::vector<Ray> rays = {{{0.5f, 0.25f, 3}, {0, 0, 1}, -5, 10},         // hit at t = -2
                                    {{0.5f, 0.25f, 3}, {0, 0, 1}, -INFINITY, 10},  // the same
                                    {{0.5f, 0.25f, 3}, {0, 0, 1}, -1, 10}};        // starts past the plane
-    for (const char* api : apis) {
-        SCOPED_TRACE(api);
-        const auto embree = make_accelerator(std::string("embree:api=") + api, mesh);
+    for (const Variant& variant : variants()) {
+        SCOPED_TRACE(variant.spec());
+        const auto embree = make_accelerator(variant.spec(), mesh);
         std::vector<Hit> hits(rays.size());
         embree->intersect(rays, hits);
         ASSERT_TRUE(hits[0].found());
@@ -294,9 +344,9 @@ TEST(Embree, UntraceableRaysHitNothingAndLeaveTheirNeighboursAlone) {
     const auto reference = make_accelerator("brute:kernel=mt64", scene.mesh);
     std::vector<Hit> expected(rays.size());
     reference->intersect(rays, expected);
-    for (const char* api : apis) {
-        SCOPED_TRACE(api);
-        const auto embree = make_accelerator(std::string("embree:api=") + api, scene.mesh);
+    for (const Variant& variant : variants()) {
+        SCOPED_TRACE(variant.spec());
+        const auto embree = make_accelerator(variant.spec(), scene.mesh);
         std::vector<Hit> hits(rays.size());
         std::vector<std::uint8_t> occluded(rays.size(), 1);
         embree->intersect(rays, hits);
@@ -334,9 +384,10 @@ TEST(Embree, DegenerateTrianglesAreNeverHitAndKeepTheirIndex) {
     const std::size_t aimed = rays.size();
     rays.push_back({{5.25f, 5.25f, 0}, {0, 0, 1}});
     for (const char* robust : {"0", "1"})
-        for (const char* api : apis) {
-            SCOPED_TRACE(std::string(api) + " robust=" + robust);
-            const auto embree = make_accelerator(embree_spec("high", robust, api), mesh);
+        for (const Variant& variant : variants()) {
+            const std::string spec = embree_spec("high", robust, variant);
+            SCOPED_TRACE(spec);
+            const auto embree = make_accelerator(spec, mesh);
             EXPECT_EQ(embree->stats().degenerate_triangles, 2u);
             std::vector<Hit> hits(rays.size());
             std::vector<std::uint8_t> occluded(rays.size());
@@ -381,17 +432,17 @@ TEST(Embree, LeaksThroughVerticesAndEdgesOfAClosedSphere) {
     const Mesh translated = lat_long_sphere(40, 64, 100.0f, far);
     // 2 queries x (vertices + edges) rays per mesh.
     const double queries = 2.0 * (at_origin.vertices().size() + 3 * at_origin.size() / 2);
-    for (const char* api : apis) {
-        const std::string fast = embree_spec("medium", "0", api), robust = embree_spec("medium", "1", api);
+    for (const Variant& variant : variants()) {
+        const std::string fast = embree_spec("medium", "0", variant), robust = embree_spec("medium", "1", variant);
         const std::size_t robust_origin = leaks(at_origin, {0, 0, 0}, robust);
         const std::size_t robust_far = leaks(translated, far, robust);
         const std::size_t fast_origin = leaks(at_origin, {0, 0, 0}, fast);
         const std::size_t fast_far = leaks(translated, far, fast);
-        // Measured with Embree 3.13.5 (AVX-512): robust=1 still loses 4 rays
-        // through vertices on each sphere (8 queries); robust=0 loses about
-        // 11% of these rays at the origin (exact zeros in the edge tests of
-        // its symmetric coordinates) and 1 or 2 queries far away. The bounds
-        // leave room for other instruction sets, not for a broken adapter.
+        // The counts differ by ISA (printed above); the bounds hold on every
+        // one and leave no room for a broken adapter: robust=1 loses a few
+        // rays through vertices on each sphere, robust=0 about a tenth of
+        // these rays at the origin (exact zeros in the edge tests of its
+        // symmetric coordinates) and a few far away.
         EXPECT_LE(robust_origin, 1e-3 * queries);
         EXPECT_LE(robust_far, 1e-3 * queries);
         EXPECT_LE(fast_origin, 0.15 * queries);
@@ -445,6 +496,31 @@ TEST(Embree, BadSpecNamesTheKeyAndValue) {
     } catch (const SpecError& e) {
         EXPECT_NE(std::string(e.what()).find("quality"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("ultra"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Embree, IsaIsCheckedAgainstEmbreesNamesAndThisCpu) {
+    // Embree would silently run SSE2 for a name it does not know.
+    EXPECT_THROW(parse_spec("embree:isa=avx512skx"), SpecError);
+    const std::vector<std::string> supported = embree_supported_isas();
+    ASSERT_FALSE(supported.empty());
+    EXPECT_EQ(supported.front(), "sse2") << "every x86-64 CPU has SSE2";
+    const std::vector<std::string> order = {"sse2", "sse4.2", "avx", "avx2", "avx512"};
+    auto at = order.begin();
+    for (const std::string& isa : supported) {
+        at = std::find(at, order.end(), isa);
+        ASSERT_NE(at, order.end()) << isa << " out of order or unknown";
+    }
+    EXPECT_EQ(embree_native_isa(), supported.back());
+    const Mesh mesh = plane_triangle();
+    for (const std::string& isa : order) {
+        if (std::find(supported.begin(), supported.end(), isa) != supported.end()) continue;
+        try {
+            make_accelerator("embree:isa=" + isa, mesh);
+            FAIL() << isa << " is not supported here, yet Embree was made with it";
+        } catch (const SpecError& e) {
+            EXPECT_NE(std::string(e.what()).find("not supported by this CPU"), std::string::npos) << e.what();
+        }
     }
 }
 
