@@ -10,7 +10,11 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-option(RAYBENCH_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
+# The instruction set every translation unit is compiled for. The Release
+# build uses the building machine's; scripts/test compiles its second
+# (sanitizer) build for one x86-64 level below, so every run tests raybench's
+# SIMD paths on two ISAs. Results record which (`raybench_isa`).
+set(RAYBENCH_MARCH "native" CACHE STRING "-march= value: native, x86-64-v3, x86-64-v2, ... (empty: the compiler's default)")
 option(RAYBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra)
@@ -22,8 +26,8 @@ add_compile_options(-Wall -Wextra)
 # arithmetic is then exactly what its source says.
 add_compile_options(-ffp-contract=off)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
-if(RAYBENCH_NATIVE)
-  add_compile_options(-march=native)
+if(RAYBENCH_MARCH)
+  add_compile_options(-march=${RAYBENCH_MARCH})
 endif()
 # The sanitizer build only runs the unit tests: -O1 with line tables keeps it
 # quick to compile on two cores (CGAL's translation unit dominates) while the

@@ -12,6 +12,15 @@ add_library(raybench_harness STATIC
   stability/table.cpp
 )
 target_include_directories(raybench_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The commit compiled, checked at every build (a header rewritten only when it changes).
+add_custom_target(raybench_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/build_info.h
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_info.h
+  COMMENT "Recording the compiled commit")
+add_dependencies(raybench_harness raybench_build_info)
+target_include_directories(raybench_harness PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(raybench_harness PUBLIC accels datasets_gen TBB::tbb nlohmann_json::nlohmann_json
                       fmt::fmt benchmark::benchmark tomlplusplus::tomlplusplus OpenSSL::Crypto)
 

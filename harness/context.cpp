@@ -11,6 +11,7 @@
 
 #include <OpenMesh/Core/System/config.h>
 
+#include "build_info.h"
 #include "external/embree_accel.h"
 
 namespace raybench {
@@ -55,6 +56,21 @@ std::string os_release() {
     return u.sysname;
 }
 
+/// The x86-64 psABI level this binary's code was compiled for, from the
+/// compiler's predefined macros (every translation unit shares the flags).
+constexpr const char* compiled_isa() {
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512CD__) && defined(__AVX512DQ__) && \
+    defined(__AVX512VL__)
+    return "x86-64-v4";
+#elif defined(__AVX2__) && defined(__BMI2__) && defined(__FMA__) && defined(__F16C__)
+    return "x86-64-v3";
+#elif defined(__SSE4_2__) && defined(__POPCNT__) && defined(__SSSE3__)
+    return "x86-64-v2";
+#else
+    return "x86-64";
+#endif
+}
+
 std::string hex64(std::uint64_t h) {
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
@@ -79,25 +95,28 @@ std::string machine_fingerprint() {
 }
 
 std::vector<std::pair<std::string, std::string>> run_context() {
-    const std::string git = "git -C " RAYBENCH_SOURCE_DIR " ";
-    std::string commit = first_line_of((git + "rev-parse HEAD 2>/dev/null").c_str());
-    if (commit.empty()) commit = "unknown";
-    else if (!first_line_of((git + "status --porcelain --untracked-files=no 2>/dev/null").c_str()).empty())
-        commit += "-dirty";
-    return {
-        {"raybench_git_commit", commit},
+    std::vector<std::pair<std::string, std::string>> context = {
+        {"raybench_commit", RAYBENCH_COMMIT},
         {"raybench_build_type", RAYBENCH_BUILD_TYPE},
         {"raybench_compiler", RAYBENCH_COMPILER},
         {"raybench_cxx_flags", RAYBENCH_CXX_FLAGS},
+        {"raybench_isa", compiled_isa()},
         {"cpu_model", cpu_model()},
         {"machine_fingerprint", machine_fingerprint()},
         {"memory_total", memory_total()},
         {"os", os_release()},
         {"embree_version", embree_version()},
+        {"embree_isa", embree_native_isa()},  // what `isa=native` resolves to; a spec may name another
         {"cgal_version", RAYBENCH_CGAL_VERSION},  // header-only: the version compiled in
         {"openmesh_version", std::to_string(OM_VERSION >> 16) + "." + std::to_string((OM_VERSION >> 8) & 0xff) + "." +
                                  std::to_string(OM_VERSION & 0xff)},
     };
+    // The source tree moved on since the build (or was never a repository:
+    // then nothing is said).
+    const std::string compiled = RAYBENCH_COMMIT;
+    const std::string head = first_line_of("git -C " RAYBENCH_SOURCE_DIR " rev-parse HEAD 2>/dev/null");
+    if (!head.empty() && compiled.substr(0, head.size()) != head) context.emplace_back("raybench_head_at_run", head);
+    return context;
 }
 
 }  // namespace raybench

@@ -13,7 +13,7 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from .compare import judge, markdown_table, power_note
-from .load import Results, load_results
+from .load import Results, compiled_commit, load_results
 from .plots.panels import figure_legend, group_by, panels
 from .style import Palette
 
@@ -76,7 +76,7 @@ def add(results_path, db) -> int:
                 "INSERT INTO runs (date, machine_fingerprint, cpu_model, num_cpus, memory, os, git_commit, "
                 "sweep_sha256, file_name, file_sha256) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (c["date"], c["machine_fingerprint"], c.get("cpu_model"), c.get("num_cpus"), c.get("memory_total"),
-                 c.get("os"), c.get("raybench_git_commit"), c.get("sweep_sha256"), Path(results_path).name, digest),
+                 c.get("os"), compiled_commit(c), c.get("sweep_sha256"), Path(results_path).name, digest),
             ).lastrowid
             for b in results.benchmarks:
                 for rep, (ms, counters) in enumerate(zip(b.real_time_ms, b.repetition_counters)):

@@ -21,9 +21,10 @@ CONTEXT_KEYS = [
     ("date", "date"), ("host_name", "host"), ("cpu_model", "CPU"), ("num_cpus", "CPUs"),
     ("mhz_per_cpu", "MHz per CPU"), ("caches", "caches"), ("memory_total", "memory"), ("os", "OS"),
     ("machine_fingerprint", "machine fingerprint"), ("load_avg", "load average"),
-    ("raybench_git_commit", "raybench commit"), ("raybench_compiler", "compiler"),
-    ("raybench_cxx_flags", "C++ flags"), ("raybench_build_type", "build type"),
-    ("embree_version", "Embree"), ("cgal_version", "CGAL"), ("openmesh_version", "OpenMesh"),
+    ("raybench_commit", "raybench commit (compiled)"), ("raybench_head_at_run", "git HEAD at run time"),
+    ("raybench_git_commit", "git HEAD at run time"), ("raybench_compiler", "compiler"),
+    ("raybench_cxx_flags", "C++ flags"), ("raybench_build_type", "build type"), ("raybench_isa", "raybench ISA"),
+    ("embree_version", "Embree"), ("embree_isa", "Embree ISA (native)"), ("cgal_version", "CGAL"), ("openmesh_version", "OpenMesh"),
     ("sweep_file", "sweep file"), ("sweep_sha256", "sweep SHA-256"), ("shard", "shard"),
     ("raybench_reference", "accuracy reference"),
 ]

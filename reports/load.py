@@ -20,6 +20,13 @@ _BOOKKEEPING = {
 }
 
 
+def compiled_commit(context: dict) -> str:
+    """The commit the results' raybench was compiled from, `-dirty` if its
+    tracked files had changes then. Files written before raybench fixed it at
+    build time have only `raybench_git_commit`, git's HEAD when they ran."""
+    return str(context.get("raybench_commit") or context.get("raybench_git_commit") or "?")
+
+
 class ResultsError(Exception):
     """A result file that cannot be used; the message names the file."""
 

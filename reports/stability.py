@@ -9,7 +9,7 @@ import html
 import json
 from pathlib import Path
 
-from .load import ResultsError
+from .load import ResultsError, compiled_commit
 
 e = html.escape
 
@@ -113,7 +113,8 @@ def stability_page(data):
         "<h1>Numerical stability</h1>",
         "<p><a href=\"index.html\">Back to the report</a></p>",
         f"<p>Size {e(str(data.get('size', '?')))}; reference {e(str(data.get('reference', '?')))}; "
-        f"CPU {e(str(context.get('cpu_model', '?')))}; commit {e(str(context.get('raybench_git_commit', '?')))}. "
+        f"CPU {e(str(context.get('cpu_model', '?')))}; commit {e(compiled_commit(context))}; "
+        f"Embree ISA {e(str(context.get('embree_isa', '?')))} (native; a configuration may name another). "
         f"{e(str(data.get('tie_rule', '')))}. Interval: {e(str(data.get('interval', '')))}.</p>",
         "<h2 id=\"matrix\">Wrong answers per case and configuration</h2>",
         "<p class=\"caption\">Each cell counts leaks (expected hits missed) + false hits + wrong primitives; "

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 
-from .load import ResultsError, load_results
+from .load import ResultsError, compiled_commit, load_results
 
 DEFAULT_BASELINE = "embree:quality=medium"
 
@@ -44,7 +44,7 @@ def speed_table(paths, baseline=DEFAULT_BASELINE, warn=None) -> str:
         out.append(f"CPU: {c.get('cpu_model', '?')}, {c.get('num_cpus', '?')} cores, load average "
                    f"{', '.join(f'{x:.2f}' for x in c.get('load_avg', []))}; {c.get('raybench_build_type', '?')} "
                    f"build, {c.get('raybench_compiler', '?')} {c.get('raybench_cxx_flags', '')}; "
-                   f"Embree {c.get('embree_version', '?')}; commit {c.get('raybench_git_commit', '?')[:12]}; "
+                   f"Embree {c.get('embree_version', '?')}; commit {compiled_commit(c)[:12]}; "
                    f"sweep {c.get('sweep_file', '?')}")
         for (scene, tris, rays, threads), specs in groups.items():
             if baseline not in specs:

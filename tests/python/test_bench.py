@@ -3,11 +3,14 @@ Benchmark's JSON schema, accuracy counters, shards, merge refusals, and
 Google Benchmark's own tools/compare.py reading raybench's results."""
 
 import json
+import re
 import shutil
 import subprocess
 from pathlib import Path
 
 import pytest
+
+REPO = Path(__file__).resolve().parents[2]
 
 SWEEP = """
 [run]
@@ -44,11 +47,34 @@ def results(cli, tmp_path_factory):
     return run_bench(cli, tmp_path_factory.mktemp("bench"), SWEEP)
 
 
+def git(*args):
+    r = subprocess.run(["git", "-C", str(REPO), *args], capture_output=True, text=True)
+    return r.stdout.strip() if r.returncode == 0 else None
+
+
+def test_context_names_the_compiled_commit_and_isas(results):
+    """The commit is fixed when raybench is built, so it names the code that
+    ran; HEAD at run time is added only where it moved on since."""
+    context = results["context"]
+    commit = context["raybench_commit"]
+    head = git("rev-parse", "HEAD")
+    if head is None:
+        assert commit == "unknown" and "raybench_head_at_run" not in context
+        return
+    assert re.fullmatch(r"[0-9a-f]{40}(-dirty)?", commit), commit
+    if commit.split("-")[0] == head:
+        assert "raybench_head_at_run" not in context
+    else:
+        assert context["raybench_head_at_run"] == head
+    assert context["raybench_isa"] in ("x86-64", "x86-64-v2", "x86-64-v3", "x86-64-v4")
+    assert context["embree_isa"] in ("sse2", "sse4.2", "avx", "avx2", "avx512")
+
+
 def test_json_follows_google_benchmarks_schema(results):
     context = results["context"]
-    for key in ["date", "num_cpus", "caches", "raybench_git_commit", "sweep_sha256", "raybench_compiler",
-                "raybench_cxx_flags", "cpu_model", "machine_fingerprint", "embree_version", "cgal_version",
-                "openmesh_version"]:
+    for key in ["date", "num_cpus", "caches", "raybench_commit", "sweep_sha256", "raybench_compiler",
+                "raybench_cxx_flags", "raybench_isa", "cpu_model", "machine_fingerprint", "embree_version",
+                "embree_isa", "cgal_version", "openmesh_version"]:
         assert key in context, key
     assert len(context["sweep_sha256"]) == 64
     benchmarks = results["benchmarks"]

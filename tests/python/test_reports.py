@@ -46,7 +46,7 @@ CONTEXT = {
     "date": "2026-12-01T02:00:00+00:00", "host_name": "ci", "num_cpus": 2, "mhz_per_cpu": 2600,
     "caches": [{"type": "Data", "level": 1, "size": 49152, "num_sharing": 1}], "load_avg": [0.5, 0.4, 0.3],
     "cpu_model": "Test CPU", "machine_fingerprint": "00112233aabbccdd", "memory_total": "24683612 kB",
-    "os": "Debian GNU/Linux 12 (bookworm)", "raybench_git_commit": "0123abcd", "raybench_compiler": "GNU 12.2.0",
+    "os": "Debian GNU/Linux 12 (bookworm)", "raybench_commit": "0123abcd", "raybench_compiler": "GNU 12.2.0",
     "raybench_cxx_flags": "-O3", "embree_version": "3.13.5", "cgal_version": "5.5.1", "openmesh_version": "9.0.0",
     "sweep_sha256": "f" * 64,
 }
