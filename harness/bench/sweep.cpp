@@ -44,7 +44,9 @@ public:
         throw SweepError(out.str());
     }
 
-    void only_keys(const toml::table& table, const std::set<std::string>& allowed, const std::string& where) const {
+    void only_keys(const toml::table& table, const std::vector<std::string>& allowed_keys,
+                   const std::string& where) const {
+        const std::set<std::string> allowed(allowed_keys.begin(), allowed_keys.end());
         for (auto&& [key, value] : table) {
             if (allowed.count(std::string(key.str()))) continue;
             std::string list;
@@ -132,9 +134,7 @@ void check_specs(const Reporter& r, const toml::table& t, const std::vector<std:
 }
 
 SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesystem::path& folder) {
-    r.only_keys(t, {"name", "generator", "mesh", "tris", "set", "rays", "ray_set", "ray_count", "seed", "simplify",
-                    "needs", "accels"},
-                "[[scene]]");
+    r.only_keys(t, sweep_keys().scene, "[[scene]]");
     SceneSpec s;
     s.name = r.get<std::string>(t, "name", "a string", "");
     if (s.name.empty()) r.fail(t.source(), "[[scene]] needs a 'name'");
@@ -214,7 +214,7 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
     if (const toml::node* node = t.get("needs")) {
         const toml::table* needs = node->as_table();
         if (!needs) r.fail(node->source(), "'needs' must be a table, e.g. { query = \"any\", max_error = 1e-4 }");
-        r.only_keys(*needs, {"query", "max_error", "rays"}, "'needs'");
+        r.only_keys(*needs, sweep_keys().needs, "'needs'");
         if (needs->get("query")) {
             const std::string q = r.get<std::string>(*needs, "query", "\"closest\" or \"any\"", "");
             if (q != "closest" && q != "any")
@@ -235,6 +235,17 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
 }
 
 }  // namespace
+
+const SweepKeys& sweep_keys() {
+    static const SweepKeys keys = {
+        {"run", "scene"},
+        {"accels", "queries", "threads", "repetitions", "build_repetitions", "min_time"},
+        {"name", "generator", "mesh", "tris", "set", "rays", "ray_set", "ray_count", "seed", "simplify", "needs",
+         "accels"},
+        {"query", "max_error", "rays"},
+    };
+    return keys;
+}
 
 std::string SceneNeeds::text() const {
     std::ostringstream out;
@@ -280,14 +291,14 @@ Sweep load_sweep(const std::string& path) {
         throw SweepError(out.str());
     }
     const Reporter r(path);
-    r.only_keys(root, {"run", "scene"}, "the sweep file");
+    r.only_keys(root, sweep_keys().file, "the sweep file");
 
     Sweep sweep;
     sweep.path = path;
     sweep.sha256 = sha256_hex(text);
     const toml::table* run = root.get_as<toml::table>("run");
     if (!run) r.fail(root.source(), "missing [run] table");
-    r.only_keys(*run, {"accels", "queries", "threads", "repetitions", "build_repetitions", "min_time"}, "[run]");
+    r.only_keys(*run, sweep_keys().run, "[run]");
     sweep.accels = r.list<std::string>(*run, "accels", "a spec string", {});
     if (sweep.accels.empty()) r.fail(run->source(), "[run] needs 'accels'");
     check_specs(r, *run, sweep.accels);

@@ -81,6 +81,17 @@ struct BenchCase {
     std::string name() const;
 };
 
+/// The keys a sweep file may use, per table: the one list load_sweep checks
+/// every table against (an unknown key is an error), and what the test that
+/// keeps DESIGN.md's sweep tables true compares them with.
+struct SweepKeys {
+    std::vector<std::string> file;   ///< top level: `run`, `scene`
+    std::vector<std::string> run;    ///< `[run]`
+    std::vector<std::string> scene;  ///< `[[scene]]`
+    std::vector<std::string> needs;  ///< a scene's `needs = { ... }`
+};
+const SweepKeys& sweep_keys();
+
 Sweep load_sweep(const std::string& path);
 
 /// Every combination, in file order: scenes, sizes, simplification ratios,

@@ -1,4 +1,4 @@
-"""The CLI's file formats (DESIGN.md, "Command-line contract"), read here
+"""The CLI's file formats (DESIGN.md, "File formats"), read here
 independently of the C++ code so the tests compare against the files
 themselves, not against what raybench thinks it wrote."""
 
