@@ -34,8 +34,10 @@ public:
 
     BuildStats stats() const {
         BuildStats s;
+        // No structure: everything it keeps is the triangles and their indices
+        // (counting them as both would double its footprint in `bench`).
         s.geometry_bytes = tris_.size() * sizeof(Triangle) + prims_.size() * sizeof(std::uint32_t);
-        s.memory_bytes = s.geometry_bytes;
+        s.structure_bytes = 0;
         s.leaves = 1;
         s.nodes = 1;
         s.triangle_references = prims_.size();

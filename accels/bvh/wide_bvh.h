@@ -116,7 +116,7 @@ public:
 
     BuildStats stats() const {
         BuildStats s;
-        s.memory_bytes = nodes_.size() * sizeof(WideNode<W>);
+        s.structure_bytes = nodes_.size() * sizeof(WideNode<W>);
         s.geometry_bytes = triangles_.bytes();
         // Width 2 is the binary tree and reports it as one (its root is a
         // node, a leaf below it has depth 1); a wider tree counts its own.

@@ -8,7 +8,7 @@ namespace raybench {
 /// apply to a structure stay at their defaults (`sah_cost` < 0 = undefined).
 struct BuildStats {
     double build_seconds = 0;
-    std::size_t memory_bytes = 0;           ///< the acceleration structure itself
+    std::size_t structure_bytes = 0;           ///< the acceleration structure itself
     std::size_t geometry_bytes = 0;         ///< triangle data the structure keeps
     std::size_t nodes = 0;
     std::size_t leaves = 0;

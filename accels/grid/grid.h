@@ -64,7 +64,7 @@ public:
         for (std::size_t c = 0; c + 1 < cells_.offsets.size(); ++c)
             s.leaves += cells_.offsets[c + 1] > cells_.offsets[c];
         s.triangle_references = cells_.prims.size();
-        s.memory_bytes = (cells_.offsets.size() + cells_.prims.size()) * sizeof(std::uint32_t);
+        s.structure_bytes = (cells_.offsets.size() + cells_.prims.size()) * sizeof(std::uint32_t);
         s.geometry_bytes = cells_.tris.size() * sizeof(Triangle);
         s.degenerate_triangles = cells_.degenerate;
         return s;

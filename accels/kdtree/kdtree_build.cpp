@@ -76,7 +76,7 @@ struct StatsWalk {
 KdTreeData build_kdtree(const Mesh& mesh, const KdBuildParams& params) {
     KdTreeData tree = params.split == KdSplit::sah ? build_sah(mesh, params) : build_spatial_median(mesh, params);
     BuildStats& s = tree.stats;
-    s.memory_bytes = tree.nodes.size() * sizeof(KdNode) + tree.prims.size() * sizeof(std::uint32_t);
+    s.structure_bytes = tree.nodes.size() * sizeof(KdNode) + tree.prims.size() * sizeof(std::uint32_t);
     s.degenerate_triangles = mesh.degenerate_count();
     StatsWalk walk{tree, params, s};
     walk.visit(0, tree.bounds, 0);

@@ -204,9 +204,10 @@ private:
         st.counters["triangles"] = tris;
         st.counters["threads"] = c.threads;
         st.counters["build_seconds"] = state_.build_seconds;
-        st.counters["memory_bytes"] = double(b.memory_bytes + b.geometry_bytes);
-        st.counters["structure_bytes"] = double(b.memory_bytes);
-        st.counters["bytes_per_triangle"] = tris > 0 ? double(b.memory_bytes + b.geometry_bytes) / tris : 0.0;
+        st.counters["memory_bytes"] = double(b.structure_bytes + b.geometry_bytes);
+        st.counters["structure_bytes"] = double(b.structure_bytes);
+        st.counters["geometry_bytes"] = double(b.geometry_bytes);
+        st.counters["bytes_per_triangle"] = tris > 0 ? double(b.structure_bytes + b.geometry_bytes) / tris : 0.0;
         if (state_.counted) {
             st.counters["nodes_per_ray"] = state_.counts.nodes_per_ray();
             st.counters["tris_per_ray"] = state_.counts.triangles_per_ray();

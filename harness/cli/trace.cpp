@@ -31,7 +31,9 @@ void write_stats(const Accelerator& accel, const TraceResult& r, std::size_t ray
     j["build_seconds"] = s.build_seconds;
     j["trace_seconds"] = r.seconds;
     j["rays_per_second"] = r.seconds > 0 ? double(rays) / r.seconds : 0.0;
-    j["memory_bytes"] = s.memory_bytes;
+    // The same three figures, with the same names, as the bench counters.
+    j["memory_bytes"] = s.structure_bytes + s.geometry_bytes;
+    j["structure_bytes"] = s.structure_bytes;
     j["geometry_bytes"] = s.geometry_bytes;
     j["nodes"] = s.nodes;
     j["leaves"] = s.leaves;

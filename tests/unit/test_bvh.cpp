@@ -414,7 +414,7 @@ TEST_P(BvhStructure, TreeInvariants) {
     EXPECT_EQ(s.max_depth, deepest);
     EXPECT_EQ(s.triangle_references, mesh.size() - mesh.degenerate_count());
     EXPECT_EQ(s.degenerate_triangles, mesh.degenerate_count());
-    EXPECT_EQ(s.memory_bytes, (nodes.size() - 2) * 32);  // 32 bytes a child; the root's box is not kept
+    EXPECT_EQ(s.structure_bytes, (nodes.size() - 2) * 32);  // 32 bytes a child; the root's box is not kept
     EXPECT_EQ(s.geometry_bytes, packs * sizeof(TrianglePack));
     // A binary tree over L leaves has L - 1 inner nodes.
     EXPECT_EQ(s.nodes, 2 * s.leaves - 1);

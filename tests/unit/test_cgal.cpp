@@ -398,7 +398,7 @@ TEST(Cgal, SpecStatsAndCounting) {
         const BuildStats& s = cgal->stats();
         EXPECT_EQ(s.leaves, mesh.size());
         EXPECT_EQ(s.degenerate_triangles, 0u);
-        EXPECT_GT(s.memory_bytes, s.nodes * 6 * sizeof(double));  // at least a box per node
+        EXPECT_GT(s.structure_bytes, s.nodes * 6 * sizeof(double));  // at least a box per node
         EXPECT_GE(s.geometry_bytes, mesh.size() * sizeof(std::uint32_t));
         EXPECT_GT(s.build_seconds, 0);
         // CGAL's traversal has no counting build.

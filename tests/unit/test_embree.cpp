@@ -459,16 +459,16 @@ TEST(Embree, MemoryMonitorCountsTheBvhAndTheBuffersSeparately) {
     ASSERT_EQ(large.size(), 100000u);
     const auto a = make_accelerator("embree", small), b = make_accelerator("embree", large);
     for (const auto* accel : {a.get(), b.get()}) {
-        EXPECT_GT(accel->stats().memory_bytes, 0u);
+        EXPECT_GT(accel->stats().structure_bytes, 0u);
         EXPECT_GT(accel->stats().build_seconds, 0.0);
     }
     // The buffers hold at least the float3 vertices and uint3 indices.
     EXPECT_GE(a->stats().geometry_bytes, 12 * (small.vertices().size() + small.size()));
     EXPECT_GE(b->stats().geometry_bytes, 12 * (large.vertices().size() + large.size()));
     // Ten times the triangles: several times the BVH.
-    EXPECT_GT(b->stats().memory_bytes, 5 * a->stats().memory_bytes);
-    std::printf("  10k: %zu BVH + %zu geometry bytes; 100k: %zu + %zu\n", a->stats().memory_bytes,
-                a->stats().geometry_bytes, b->stats().memory_bytes, b->stats().geometry_bytes);
+    EXPECT_GT(b->stats().structure_bytes, 5 * a->stats().structure_bytes);
+    std::printf("  10k: %zu BVH + %zu geometry bytes; 100k: %zu + %zu\n", a->stats().structure_bytes,
+                a->stats().geometry_bytes, b->stats().structure_bytes, b->stats().geometry_bytes);
 }
 
 TEST(Embree, ConcurrentBatchesOnAMultiThreadedDeviceMatchOneThread) {

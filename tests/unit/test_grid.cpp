@@ -295,7 +295,7 @@ TEST(GridStats, DescribeTheCells) {
     EXPECT_EQ(s.triangle_references, cells.prims.size());
     EXPECT_GE(s.triangle_references, mesh.size() - mesh.degenerate_count());
     EXPECT_EQ(s.degenerate_triangles, mesh.degenerate_count());
-    EXPECT_EQ(s.memory_bytes, (s.nodes + 1 + s.triangle_references) * sizeof(std::uint32_t));
+    EXPECT_EQ(s.structure_bytes, (s.nodes + 1 + s.triangle_references) * sizeof(std::uint32_t));
     EXPECT_EQ(s.geometry_bytes, s.triangle_references * sizeof(Triangle));
     EXPECT_EQ(s.max_depth, 0u);
 }
