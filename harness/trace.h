@@ -37,7 +37,6 @@ public:
         trace(accel, rays, query, r);
         return r;
     }
-    int threads() const { return threads_; }
 
 private:
     int threads_;

@@ -1,7 +1,16 @@
-// Dispatch over the builders, and the measures every BVH reports of its tree.
+// The builders' input, the dispatch over the builders, and the measures
+// every BVH reports of its tree.
 #include "bvh/builder.h"
 
+#include "core/mesh.h"
+
 namespace raybench {
+
+std::vector<PrimRef> prim_refs(const Mesh& mesh) {
+    std::vector<PrimRef> refs;
+    for (std::uint32_t id : mesh.hittable_triangles()) refs.push_back({mesh.triangle(id).bounds(), id});
+    return refs;
+}
 
 BuiltTree build_bvh(BvhSplit split, std::vector<PrimRef> refs, const BuildParams& params) {
     switch (split) {

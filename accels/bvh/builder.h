@@ -20,6 +20,8 @@
 
 namespace raybench {
 
+class Mesh;
+
 /// One primitive as a builder sees it: its box and its id. The builders use the
 /// box centre as the primitive's centroid (as Wald 2007 does).
 struct PrimRef {
@@ -28,6 +30,9 @@ struct PrimRef {
 
     float centroid(int axis) const { return (bounds.lo[axis] + bounds.hi[axis]) * 0.5f; }
 };
+
+/// The builders' input: a box per hittable triangle (degenerate ones are left out).
+std::vector<PrimRef> prim_refs(const Mesh& mesh);
 
 struct BuildParams {
     std::uint32_t max_leaf = 4;  ///< a node with more triangles is always split

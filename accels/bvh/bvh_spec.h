@@ -3,7 +3,6 @@
 #include <vector>
 
 #include "bvh/builder.h"
-#include "bvh/triangle_pack.h"
 #include "kernels/kernel.h"
 #include "spec.h"
 

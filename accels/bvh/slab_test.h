@@ -1,5 +1,5 @@
 #pragma once
-// The slab test of the BVH traversals on W boxes at once (lanes.h: one
+// The slab test of the BVH traversals on W boxes at once (leaves/lanes.h: one
 // SSE/AVX instruction per step for all W boxes; two lanes are half an SSE
 // register). It is the test of core/aabb.h's slab_intersect, reorganised for
 // speed: the near and far planes of each axis are chosen once per ray from
@@ -10,9 +10,9 @@
 // NaN never tightens the interval, so the ray counts as inside the slab.
 #include <cstdint>
 
-#include "bvh/lanes.h"
 #include "core/aabb.h"
 #include "core/ray.h"
+#include "leaves/lanes.h"
 
 namespace raybench {
 

@@ -13,16 +13,17 @@
 #include <algorithm>
 #include <bit>
 #include <span>
+#include <utility>
 
 #include "bvh/builder.h"
-#include "bvh/huge_page_allocator.h"
 #include "bvh/bvh_spec.h"
-#include "bvh/leaf_triangles.h"
-#include "bvh/prefetch.h"
 #include "bvh/queries.h"
 #include "bvh/slab_test.h"
 #include "bvh/top_down.h"
 #include "core/stats.h"
+#include "leaves/huge_page_allocator.h"
+#include "leaves/leaf_triangles.h"
+#include "leaves/prefetch.h"
 
 namespace raybench {
 
@@ -98,7 +99,11 @@ class WideBvh {
 public:
     WideBvh(const Mesh& mesh, const Spec& spec) : robust_(bvh_robust(spec)), degenerate_(mesh.degenerate_count()) {
         BuiltTree tree = build_bvh(bvh_split(spec), prim_refs(mesh), bvh_build_params(spec));
-        triangles_ = LeafTriangles(mesh, tree);  // leaves now name their first pack
+        // Leaves now name their first pack.
+        triangles_ = LeafTriangles(
+            mesh, std::span<BvhNode>(tree.nodes), tree.order,
+            [](const BvhNode& n) { return std::pair{n.index, n.count}; },  // an inner node counts 0
+            [](BvhNode& n, std::uint32_t first_pack) { n.index = first_pack; });
         const std::vector<WideNode<W>> wide = collapse<W>(tree.nodes);
         nodes_.assign(wide.begin(), wide.end());
         binary_ = measure(tree.nodes);
@@ -216,10 +221,9 @@ private:
 
     /// The traversal is bound by memory latency. A node of 2 or 4 children
     /// fetches them all (a child node, or a leaf's first pack) before its
-    /// boxes are tested, a step ahead (measured, closest vs Embree: binary,
-    /// 100K sphere 0.43 -> 0.46x; width 4, 1M sphere 0.79 -> 1.0x). An 8-wide
-    /// node fetches a child only once entered, while its siblings are sorted:
-    /// all 8 ahead is 32 lines a step (100K: 1.0 -> 0.9x; 1M: no gain).
+    /// boxes are tested, a step ahead. An 8-wide node fetches a child only
+    /// once entered, while its siblings are sorted: all 8 ahead would be 32
+    /// lines a step, more than it gains (PERFORMANCE.md).
     static constexpr bool fetch_ahead = W <= 4;
 
     /// The child of the lowest lane set in `entered`.
@@ -235,7 +239,7 @@ private:
     /// whether a child is a leaf is what a branch predictor cannot guess.
     [[gnu::always_inline]] void fetch(std::uint32_t child, std::uint32_t count) const {
         const void* start = count != 0 ? static_cast<const void*>(triangles_.pack(child)) : &nodes_[child];
-        prefetch_lines<std::max(sizeof(WideNode<W>), sizeof(TrianglePack))>(start);
+        prefetch_lines(start, std::max(sizeof(WideNode<W>), sizeof(TrianglePack)));
     }
 
     /// Deepest leaf below wide node `n`; a leaf in the root's slots has depth 1.

@@ -15,7 +15,6 @@ struct AABBT {
     Vec3<T> hi{-std::numeric_limits<T>::infinity(), -std::numeric_limits<T>::infinity(),
                -std::numeric_limits<T>::infinity()};
 
-    static constexpr AABBT empty() { return {}; }
     bool is_empty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
 
     void extend(const Vec3<T>& p) { lo = min(lo, p); hi = max(hi, p); }

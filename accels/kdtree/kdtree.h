@@ -4,15 +4,16 @@
 // (node, t_min, t_max) (as pbrt-v3's KdTreeAccel::Intersect).
 #include <bit>
 #include <cstdint>
-#include <type_traits>
+#include <span>
+#include <utility>
 #include <vector>
 
-#include "bvh/huge_page_allocator.h"
-#include "bvh/leaf_triangles.h"
 #include "core/aabb.h"
 #include "core/mesh.h"
 #include "core/stats.h"
-#include "kernels/triangle_range.h"
+#include "leaves/huge_page_allocator.h"
+#include "leaves/leaf_triangles.h"
+#include "leaves/prefetch.h"
 #include "spec.h"
 
 namespace raybench {
@@ -97,28 +98,18 @@ struct KdTreeData {
 /// Builds with the split the parameters name and fills in the stats.
 KdTreeData build_kdtree(const Mesh& mesh, const KdBuildParams& params);
 
-/// Asks for every cache line of `bytes` at `p` at once: a leaf's triangles
-/// (6 lines for 10 triangles) then arrive in parallel, not one miss after
-/// another as the test walks them (1M triangles: 5% more rays/s).
-inline void prefetch_lines(const void* p, std::size_t bytes) {
-    const char* const begin = static_cast<const char*>(p);
-    for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(begin + b);
-}
-
 template <class Kernel>
 class KdTree {
 public:
     KdTree(const Mesh& mesh, const Spec& spec) : KdTree(mesh, kdtree_build_params(spec)) {}
-    /// Copies each leaf's triangles into a run of packs of four, as the BVH
-    /// keeps them (bvh/triangle_pack.h), and points the leaf at its first
-    /// pack: a leaf test then reads its triangles in one run, not through an
-    /// index per triangle, and Möller–Trumbore tests four at once.
+    /// Copies each leaf's triangles into packs, as the BVH keeps them
+    /// (leaves/leaf_triangles.h), and points the leaf at its first pack.
     KdTree(const Mesh& mesh, const KdBuildParams& params) : data_(build_kdtree(mesh, params)) {
-        packs_ = pack_leaves(
+        leaves_ = LeafTriangles(
             mesh, std::span<KdNode>(data_.nodes.data(), data_.nodes.size()), data_.prims,
             [](const KdNode& n) { return n.is_leaf() ? std::pair{n.offset(), n.count()} : std::pair{0u, 0u}; },
             [](KdNode& n, std::uint32_t first_pack) { n = KdNode::leaf(first_pack, n.count()); });
-        data_.stats.geometry_bytes = packs_.size() * sizeof(TrianglePack);
+        data_.stats.geometry_bytes = leaves_.bytes();
     }
 
     template <class Count>
@@ -127,7 +118,7 @@ public:
         Hit best;
         best.t = ray.tmax;
         traverse(ray, best.t, count, [&](std::uint32_t first_pack, std::uint32_t n) {
-            closest_in_packs<Kernel>(kray, packs_.data() + first_pack, n, ray.tmin, best, count);
+            leaves_.template closest<Kernel>(kray, first_pack, n, ray.tmin, best, count);
             return false;
         });
         if (!best.found()) best.t = INFINITY;
@@ -139,7 +130,7 @@ public:
         const typename Kernel::RayData kray = Kernel::prepare(ray);
         bool hit = false;
         traverse(ray, ray.tmax, count, [&](std::uint32_t first_pack, std::uint32_t n) {
-            return hit = any_in_packs<Kernel>(kray, packs_.data() + first_pack, n, ray.tmin, ray.tmax, count);
+            return hit = leaves_.template any<Kernel>(kray, first_pack, n, ray.tmin, ray.tmax, count);
         });
         return hit;
     }
@@ -205,13 +196,12 @@ private:
                 // is empty) is most often in the same cache line; the above
                 // child, and the next node's, are far away. Fetching them
                 // before the choice hides their latency when the ray goes
-                // there and when the branch mispredicts (1M triangles: 7% and
-                // 5% more rays/s; a prefetch of pushed cells only gained
-                // nothing). An inner node is never the last node; a leaf's
-                // count is masked to `none` (a mask: a branch mispredicts).
+                // there and when the branch mispredicts (PERFORMANCE.md). An
+                // inner node is never the last node; a leaf's count is masked
+                // to `none` (a mask: a branch mispredicts).
                 const KdNode next = nodes[index + 1];
-                __builtin_prefetch(nodes + above);
-                __builtin_prefetch(nodes + (next.above_child() & (std::uint32_t(next.is_leaf()) - 1u)));
+                prefetch_line(nodes + above);
+                prefetch_line(nodes + (next.above_child() & (std::uint32_t(next.is_leaf()) - 1u)));
                 const std::uint32_t swap = (below ^ above) & above_first[a];
                 const std::uint32_t first = below ^ swap, second = above ^ swap;
                 if (t_split > tmax) {
@@ -226,7 +216,9 @@ private:
                 }
                 if (index != KdNode::none) continue;
             } else {
-                prefetch_lines(packs_.data() + node.offset(), packs_for(node.count()) * sizeof(TrianglePack));
+                // All of a leaf's lines at once: they then arrive in
+                // parallel, not one miss after another as the test walks them.
+                prefetch_lines(leaves_.pack(node.offset()), packs_for(node.count()) * sizeof(TrianglePack));
                 if (leaf(node.offset(), node.count())) return;
             }
             do {
@@ -239,12 +231,11 @@ private:
         }
     }
 
-    KdTreeData data_;  ///< leaves point into `packs_`; `prims` keeps the build's order
-    /// Each leaf's triangles, a copy per reference (2.4 per triangle on the 1M
-    /// bumpy sphere): the copy in leaf order was worth 23% of rays/s there
-    /// over one array in mesh order read through the indices, the packs a
-    /// further 25%.
-    HugeVector<TrianglePack> packs_;
+    KdTreeData data_;  ///< leaves point into `leaves_`; `prims` keeps the build's order
+    /// Each leaf's triangles, a copy per reference: a triangle in several
+    /// leaves is stored in each, which costs memory but lets a leaf be read
+    /// in one run (PERFORMANCE.md).
+    LeafTriangles leaves_;
 };
 
 }  // namespace raybench

@@ -1,7 +1,7 @@
 #pragma once
 // Testing a run of triangles against one ray: the leaf loop that brute force,
-// grid cells, kd-tree and BVH leaves all share, over triangles stored in
-// visiting order or over indices into one array in mesh order.
+// grid cells, kd-tree and BVH leaves all share, over any range that gives
+// its i-th triangle and that triangle's mesh index.
 #include <cstdint>
 
 #include "core/hit.h"
@@ -21,20 +21,9 @@ struct TriangleRange {
     std::uint32_t prim(std::uint32_t i) const { return prims[i]; }
 };
 
-/// Mesh indices into one array of the mesh's triangles: a structure that
-/// refers to a triangle from several cells then stores it once.
-struct IndexedTriangles {
-    const Triangle* mesh_tris;  ///< by mesh index
-    const std::uint32_t* prims;
-    std::uint32_t count;
-
-    const Triangle& triangle(std::uint32_t i) const { return mesh_tris[prims[i]]; }
-    std::uint32_t prim(std::uint32_t i) const { return prims[i]; }
-};
-
 /// Updates `best` with any hit in [tmin, best.t] that is closer by
-/// `is_closer`; returns whether it did. `Range` is TriangleRange or
-/// IndexedTriangles.
+/// `is_closer`; returns whether it did. `Range` is TriangleRange or the
+/// packed leaves' PackedTriangles (leaves/leaf_triangles.h).
 template <class Kernel, class Range, class Count>
 inline bool closest_in(const typename Kernel::RayData& ray, const Range& range, float tmin, Hit& best, Count& count) {
     bool found = false;

@@ -13,6 +13,7 @@
 #include "bvh/bvh.h"
 #include "bvh/wide_bvh.h"
 #include "generators/generator.h"
+#include "leaves/leaf_triangles.h"
 #include "random.h"
 #include "spec.h"
 

@@ -1,4 +1,4 @@
-// The three triangle kernels against closed-form answers.
+// The triangle kernels against closed-form answers, and the kernel table.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -156,6 +156,26 @@ int shared_edge_misses() {
 TEST(WatertightKernel, NoRayFallsThroughASharedEdge) {
     EXPECT_EQ(shared_edge_misses<Watertight>(), 0);
     EXPECT_EQ(shared_edge_misses<WatertightDouble>(), 0);
+}
+
+TEST(KernelTable, NamesWatertightnessAndLeafBlocks) {
+    EXPECT_STREQ(kernel_name(KernelKind::mt), "mt");
+    EXPECT_STREQ(kernel_name(KernelKind::wt), "wt");
+    EXPECT_STREQ(kernel_name(KernelKind::mt64), "mt64");
+    EXPECT_STREQ(kernel_name(KernelKind::wt64), "wt64");
+    EXPECT_FALSE(is_watertight(KernelKind::mt));
+    EXPECT_TRUE(is_watertight(KernelKind::wt));
+    EXPECT_FALSE(is_watertight(KernelKind::mt64));
+    EXPECT_TRUE(is_watertight(KernelKind::wt64));
+    EXPECT_EQ(leaf_block(KernelKind::mt), 4u);  // the SIMD pack
+    for (KernelKind k : {KernelKind::wt, KernelKind::mt64, KernelKind::wt64}) EXPECT_EQ(leaf_block(k), 1u);
+    for (std::size_t i = 0; i < kernel_table.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j) EXPECT_STRNE(kernel_table[i].name, kernel_table[j].name);
+}
+
+TEST(KernelTable, KindOfATypeInvertsWithKernel) {
+    for (const KernelInfo& k : kernel_table)
+        EXPECT_EQ(with_kernel(k.kind, []<class Kernel>() { return kernel_kind_v<Kernel>; }), k.kind) << k.name;
 }
 
 }  // namespace

@@ -1,30 +1,25 @@
 #pragma once
-// What a BVH keeps of the mesh: each leaf's triangles copied into a run of
-// triangle packs (triangle_pack.h), four to a pack, and the leaf loops over
-// them. Möller–Trumbore in float, the default kernel, tests a pack at once;
-// every other kernel takes the shared scalar loop (kernels/triangle_range.h)
-// over the same packs. The choice is made at compile time on the kernel type.
+// What a BVH or a kd-tree keeps of the mesh: each leaf's triangles copied
+// into a run of triangle packs (triangle_pack.h), four to a pack, and the
+// leaf loops over them. A leaf test then reads its triangles in one run, not
+// through an index per triangle. A kernel whose leaf block in kernels/kernel.h
+// is the pack (Möller–Trumbore in float) tests a pack at once; every other
+// kernel takes the shared scalar loop (kernels/triangle_range.h) over the
+// same packs. The choice is made at compile time on the kernel type.
+#include <algorithm>
 #include <bit>
 #include <span>
 #include <type_traits>
 #include <utility>
-#include <vector>
 
-#include "bvh/builder.h"
-#include "bvh/huge_page_allocator.h"
-#include "bvh/triangle_pack.h"
 #include "core/hit.h"
 #include "core/mesh.h"
+#include "kernels/kernel.h"
 #include "kernels/triangle_range.h"
+#include "leaves/huge_page_allocator.h"
+#include "leaves/triangle_pack.h"
 
 namespace raybench {
-
-/// The builders' input: a box per hittable triangle (degenerate ones are left out).
-inline std::vector<PrimRef> prim_refs(const Mesh& mesh) {
-    std::vector<PrimRef> refs;
-    for (std::uint32_t id : mesh.hittable_triangles()) refs.push_back({mesh.triangle(id).bounds(), id});
-    return refs;
-}
 
 /// The `count` triangles of a leaf, from its first pack, as the scalar leaf
 /// loops and the tests see them.
@@ -40,15 +35,26 @@ inline std::uint32_t packs_for(std::uint32_t triangles) {
     return (triangles + TrianglePack::size - 1) / TrianglePack::size;
 }
 
+/// Whether the leaf loops test `Kernel` a pack at once: the same leaf block
+/// the SAH builders price leaves in, so the two cannot disagree.
+template <class Kernel>
+inline constexpr bool tests_packs = leaf_block(kernel_kind_v<Kernel>) == std::uint32_t(TrianglePack::size);
+static_assert(std::ranges::all_of(kernel_table,
+                                  [](const KernelInfo& k) {
+                                      return k.leaf_block == 1 || k.leaf_block == std::uint32_t(TrianglePack::size);
+                                  }),
+              "a leaf is tested a triangle or a pack at once");
+
 /// Updates `best` with any hit among the `count` triangles packed from
 /// `packs` in [tmin, best.t] that is closer by `is_closer`; returns whether
-/// it did. The leaf loop of every structure that stores packs.
+/// it did.
 template <class Kernel, class Count>
 bool closest_in_packs(const typename Kernel::RayData& ray, const TrianglePack* packs, std::uint32_t count, float tmin,
                       Hit& best, Count& counter) {
-    if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
+    if constexpr (!tests_packs<Kernel>) {
         return closest_in<Kernel>(ray, PackedTriangles{packs, count}, tmin, best, counter);
     } else {
+        static_assert(std::is_same_v<Kernel, MollerTrumboreFloat>, "the pack test is Möller–Trumbore in float");
         for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
         bool found = false;
         for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p) {
@@ -71,9 +77,10 @@ bool closest_in_packs(const typename Kernel::RayData& ray, const TrianglePack* p
 template <class Kernel, class Count>
 bool any_in_packs(const typename Kernel::RayData& ray, const TrianglePack* packs, std::uint32_t count, float tmin,
                   float tmax, Count& counter) {
-    if constexpr (!std::is_same_v<Kernel, MollerTrumboreFloat>) {
+    if constexpr (!tests_packs<Kernel>) {
         return any_in<Kernel>(ray, PackedTriangles{packs, count}, tmin, tmax, counter);
     } else {
+        static_assert(std::is_same_v<Kernel, MollerTrumboreFloat>, "the pack test is Möller–Trumbore in float");
         for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
         for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p)
             if (intersect(ray, *p, tmin, tmax).mask != 0) return true;
@@ -81,50 +88,42 @@ bool any_in_packs(const typename Kernel::RayData& ray, const TrianglePack* packs
     }
 }
 
-/// Copies every leaf's triangles into packs, leaf after leaf, four to a
-/// pack and the last one padded (zero-area lanes with no_prim), and points
-/// each leaf at its first pack. `run(node)` is the node's (first index into
-/// `ids`, count), the count 0 for an inner node; `point(node, first_pack)`
-/// repoints a leaf. The BVH and the kd-tree store their leaves so.
-template <class Node, class Run, class Point>
-HugeVector<TrianglePack> pack_leaves(const Mesh& mesh, std::span<Node> nodes, std::span<const std::uint32_t> ids,
-                                     Run&& run, Point&& point) {
-    std::size_t total = 0;
-    for (const Node& n : nodes) total += packs_for(run(n).second);
-    TrianglePack padding{};
-    for (std::uint32_t& id : padding.prim) id = TrianglePack::no_prim;
-    HugeVector<TrianglePack> packs(total, padding);
-    std::uint32_t next = 0;
-    for (Node& n : nodes) {
-        const auto [first, count] = run(n);
-        if (count == 0) continue;
-        for (std::uint32_t i = 0; i < count; ++i) {
-            const std::uint32_t id = ids[first + i];
-            packs[next + i / TrianglePack::size].set(int(i % TrianglePack::size), mesh.triangle(id), id);
-        }
-        point(n, next);
-        next += packs_for(count);
-    }
-    return packs;
-}
-
+/// The packs of every leaf of a tree, leaf after leaf.
 class LeafTriangles {
 public:
     LeafTriangles() = default;
-    /// Packs each leaf of `tree` (its run of `tree.order`) and points the
-    /// leaf at its first pack: afterwards a leaf's `index` is a pack index.
-    LeafTriangles(const Mesh& mesh, BuiltTree& tree)
-        : packs_(pack_leaves(
-              mesh, std::span<BvhNode>(tree.nodes), tree.order,
-              [](const BvhNode& n) { return std::pair{n.index, n.count}; },  // an inner node counts 0
-              [](BvhNode& n, std::uint32_t first_pack) { n.index = first_pack; })),
-          triangles_(tree.order.size()) {}
+    /// Copies every leaf's triangles into packs, four to a pack and the last
+    /// one padded (zero-area lanes with no_prim), and points each leaf at its
+    /// first pack: afterwards a leaf names a pack index. `run(node)` is the
+    /// node's (first index into `ids`, count), the count 0 for an inner node;
+    /// `point(node, first_pack)` repoints a leaf.
+    template <class Node, class Run, class Point>
+    LeafTriangles(const Mesh& mesh, std::span<Node> nodes, std::span<const std::uint32_t> ids, Run&& run,
+                  Point&& point)
+        : triangles_(ids.size()) {
+        std::size_t total = 0;
+        for (const Node& n : nodes) total += packs_for(run(n).second);
+        TrianglePack padding{};
+        for (std::uint32_t& id : padding.prim) id = TrianglePack::no_prim;
+        packs_.assign(total, padding);
+        std::uint32_t next = 0;
+        for (Node& n : nodes) {
+            const auto [first, count] = run(n);
+            if (count == 0) continue;
+            for (std::uint32_t i = 0; i < count; ++i) {
+                const std::uint32_t id = ids[first + i];
+                packs_[next + i / TrianglePack::size].set(int(i % TrianglePack::size), mesh.triangle(id), id);
+            }
+            point(n, next);
+            next += packs_for(count);
+        }
+    }
 
     PackedTriangles leaf(std::uint32_t first_pack, std::uint32_t count) const {
         return {packs_.data() + first_pack, count};
     }
 
-    /// The leaf loops below on the leaf that starts at `first_pack`.
+    /// The leaf loops above on the leaf that starts at `first_pack`.
     template <class Kernel, class Count>
     bool closest(const typename Kernel::RayData& ray, std::uint32_t first_pack, std::uint32_t count, float tmin,
                  Hit& best, Count& counter) const {
@@ -137,7 +136,7 @@ public:
     }
 
     const TrianglePack* pack(std::uint32_t index) const { return packs_.data() + index; }
-    /// Triangles stored (padding lanes not counted).
+    /// Triangle references stored (padding lanes not counted).
     std::size_t size() const { return triangles_; }
     std::size_t bytes() const { return packs_.size() * sizeof(TrianglePack); }
 

@@ -25,10 +25,9 @@ struct HugePageAllocator {
     HugePageAllocator(const HugePageAllocator<U>&) {}
 
     /// Large arrays get fresh memory from mmap, aligned to a huge page and
-    /// advised before anything touches it. (From the heap, aligned_alloc
-    /// hands back memory already faulted in as 4 KiB pages, and the advice
-    /// then rarely takes: a kd-tree's arrays inside `raybench bench` had no
-    /// huge page at all, the same arrays in a fresh process 293 MB of them.)
+    /// advised before anything touches it: heap memory (aligned_alloc) may
+    /// already be faulted in as 4 KiB pages, and the advice then rarely
+    /// takes (PERFORMANCE.md).
     T* allocate(std::size_t n) {
         const std::size_t bytes = n * sizeof(T);
         if (bytes < huge_page) return static_cast<T*>(::operator new(bytes, cache_line));

@@ -1,8 +1,8 @@
 #pragma once
-// Four triangles of a BVH leaf stored coordinate by coordinate, and the
-// Möller–Trumbore test of a ray against all four at once (the idea of
-// Embree's Triangle4 leaves): one pass of SIMD arithmetic and one branch per
-// leaf instead of a chain of branches per triangle.
+// Four triangles of a leaf (BVH or kd-tree) stored coordinate by coordinate,
+// and the Möller–Trumbore test of a ray against all four at once (the idea
+// of Embree's Triangle4 leaves): one pass of SIMD arithmetic and one branch
+// per pack instead of a chain of branches per triangle.
 //
 // The lanes compute exactly what kernels/moller_trumbore.h computes in float,
 // operation for operation in the same order (the build forbids FMA
@@ -11,10 +11,9 @@
 #include <cstdint>
 #include <limits>
 
-#include "bvh/lanes.h"
 #include "core/mesh.h"
-#include "kernels/kernel.h"
 #include "kernels/moller_trumbore.h"
+#include "leaves/lanes.h"
 
 namespace raybench {
 
@@ -83,14 +82,6 @@ struct PackHits {
                      (h.t >= splat<4>(tmin)) & (h.t <= splat<4>(tmax));
     h.mask = lane_mask<4>(hit);
     return h;
-}
-
-/// How many triangles a leaf loop tests at once with `kernel`: a pack for
-/// Möller–Trumbore in float, one for every other kernel (which loops over the
-/// packs' lanes). The SAH builders price a leaf in such blocks (Embree's
-/// blocked SAH), so a tree is built for the leaf test it will get.
-inline std::uint32_t leaf_block(KernelKind kernel) {
-    return kernel == KernelKind::mt ? std::uint32_t(TrianglePack::size) : 1;
 }
 
 }  // namespace raybench
