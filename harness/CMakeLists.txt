@@ -2,11 +2,9 @@
 add_library(raybench_harness STATIC
   trace.cpp
   accuracy.cpp
-  advise.cpp
   context.cpp
   bench/sweep.cpp
   bench/run.cpp
-  bench/merge.cpp
   stability/cases.cpp
   stability/run.cpp
   stability/table.cpp
@@ -39,7 +37,6 @@ add_executable(raybench
   cli/rays.cpp
   cli/trace.cpp
   cli/bench.cpp
-  cli/advise.cpp
   cli/simplify.cpp
   cli/stability.cpp
 )

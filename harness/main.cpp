@@ -14,8 +14,6 @@ int main(int argc, char** argv) {
     raybench::cli::add_rays(app);
     raybench::cli::add_trace(app);
     raybench::cli::add_bench(app);
-    raybench::cli::add_merge(app);
-    raybench::cli::add_advise(app);
     raybench::cli::add_simplify(app);
     raybench::cli::add_stability(app);
     try {

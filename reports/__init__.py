@@ -1,6 +1,7 @@
-"""raybench's Python side: reads `raybench bench` results (Google Benchmark
-JSON), draws the plots, writes the HTML report, compares two runs and keeps
-the nightly history (see DESIGN.md, "Results")."""
+"""raybench's Python side, the only reader of `raybench bench` results
+(Google Benchmark JSON, read through `model`): draws the plots, writes the
+HTML report, compares two runs, keeps the nightly history, recommends a
+configuration and joins a sweep's shards (see DESIGN.md, "Results")."""
 
 import matplotlib
 

@@ -1,25 +1,31 @@
-"""python3 -m reports build|compare|history|table: see DESIGN.md's command-line contract.
-Exit codes: 0 fine, 1 a regression was found, 2 unusable input."""
+"""python3 -m reports build|compare|history|table|advise|merge: see DESIGN.md's
+command-line contract. Exit codes: 0 fine, 1 a regression was found (or advise
+or merge refused), 2 unusable input."""
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
-from .load import ResultsError
+from . import history
+from .advise import Refused as AdviceRefused
+from .advise import Request, advise, render
+from .compare import Refused, compare_files
+from .history import HistoryError
+from .html import build_report
+from .merge import merge_files
+from .model import BASELINE, QUERIES, ResultsError, load_results
+from .table import speed_table
 
 
 def cmd_build(args):
-    from .html import build_report
-
     out = build_report(args.results, args.out, args.history, args.stability)
     print(f"report written to {out / 'index.html'}")
     return 0
 
 
 def cmd_compare(args):
-    from .compare import Refused, compare_files
-
     try:
         verdicts, text = compare_files(args.base, args.new, args.threshold, args.alpha, args.force,
                                        warn=lambda m: print(m, file=sys.stderr))
@@ -31,8 +37,6 @@ def cmd_compare(args):
 
 
 def cmd_history(args):
-    from . import history
-
     if args.action == "add":
         run_id = history.add(args.results, args.db)
         print(f"{args.results}: added to {args.db} as run {run_id}")
@@ -43,26 +47,66 @@ def cmd_history(args):
 
 
 def cmd_table(args):
-    from .table import speed_table
-
     print(speed_table(args.results, args.baseline, warn=lambda m: print(m, file=sys.stderr)))
     return 0
 
 
-def fraction(text):
+def cmd_advise(args):
+    """Every refusal exits 1, unusable input included (as `raybench advise` did)."""
+    request = Request(args.results, args.scene, args.tris, args.rays, args.query, args.max_error, args.threads)
     try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
-    if not 0 <= v < 1:
-        raise argparse.ArgumentTypeError(f"{v} is outside [0, 1)")
-    return v
+        print(render(advise(load_results(args.results), request)))
+    except (ResultsError, AdviceRefused) as e:
+        print(f"reports advise: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def cmd_merge(args):
+    """Every refusal exits 1, unusable input included (as `raybench merge` did)."""
+    try:
+        merge_files(args.inputs, args.out)
+    except ResultsError as e:
+        print(f"reports merge: {e}", file=sys.stderr)
+        return 1
+    return 0
 
 
 def positive_int(text):
     if not text.isdigit() or int(text) < 1:
         raise argparse.ArgumentTypeError(f"'{text}' is not a positive integer")
     return int(text)
+
+
+def count(text):
+    if not text.isdigit():
+        raise argparse.ArgumentTypeError(f"'{text}' is not a non-negative integer")
+    return int(text)
+
+
+def number(low, high, low_open=False, high_open=False):
+    """An argparse type: a number in the interval from low to high."""
+    def parse(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+        if not (low < v if low_open else low <= v) or not (v < high if high_open else v <= high):
+            raise argparse.ArgumentTypeError(f"{v} is outside {'(' if low_open else '['}{low:g}, {high:g}"
+                                             f"{')' if high_open else ']'}")
+        return v
+
+    return parse
+
+
+fraction = number(0, 1, high_open=True)
+
+
+def threads(text):
+    v = positive_int(text)
+    if v > 1024:
+        raise argparse.ArgumentTypeError(f"{v} is outside [1, 1024]")
+    return v
 
 
 def parser():
@@ -97,15 +141,30 @@ def parser():
 
     t = sub.add_parser("table", help="print the speed table: every structure as a ratio to a baseline (Markdown)")
     t.add_argument("results", nargs="+", help="result files of raybench bench")
-    t.add_argument("--baseline", default="embree:quality=medium",
-                   help="the spec, as the sweep names it, to divide by (embree:quality=medium)")
+    t.add_argument("--baseline", default=BASELINE, help=f"the spec, as the sweep names it, to divide by ({BASELINE})")
     t.set_defaults(run=cmd_table)
+
+    a = sub.add_parser("advise", help="the cheapest measured configuration for a scene that is accurate enough")
+    a.add_argument("--results", required=True, help="a raybench bench result file")
+    a.add_argument("--scene", required=True, help="scene name from the sweep; NAME@ratio: that simplified mesh alone")
+    a.add_argument("--tris", type=count, help="scene size, when it was measured at several")
+    a.add_argument("--rays", type=number(0, math.inf, low_open=True, high_open=True),
+                   help="rays traced per build (default: the scene's needs, else 1e6)")
+    a.add_argument("--query", choices=QUERIES, help="closest or any (default: the scene's needs, else closest)")
+    a.add_argument("--max-error", type=number(0, 1),
+                   help="largest acceptable fraction of wrong answers, and for a simplified mesh of p99 hit "
+                        "distance / scene diagonal (default: the scene's needs, else 0)")
+    a.add_argument("--threads", type=threads, default=1, help="thread count the results were measured with (1)")
+    a.set_defaults(run=cmd_advise)
+
+    m = sub.add_parser("merge", help="join the result files of a sweep's shards")
+    m.add_argument("inputs", nargs="+", metavar="RESULTS.json", help="the shards' result files")
+    m.add_argument("--out", required=True, help="the merged result file (written atomically)")
+    m.set_defaults(run=cmd_merge)
     return p
 
 
 def main(argv=None):
-    from .history import HistoryError
-
     args = parser().parse_args(argv)
     try:
         return args.run(args)

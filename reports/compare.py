@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from scipy.stats import mannwhitneyu
 
-from .load import load_results
+from .model import load_results
 
 
 @dataclass(frozen=True)

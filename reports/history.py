@@ -10,10 +10,9 @@ import statistics
 from datetime import datetime
 from pathlib import Path
 
-from matplotlib.figure import Figure
-
 from .compare import judge, markdown_table, power_note
-from .load import Results, compiled_commit, load_results
+from .model import Catalogue, Results, compiled_commit, load_results, parse_name
+from .page import e, page, save_figure, sortable_table
 from .plots.panels import figure_legend, group_by, panels
 from .style import Palette
 
@@ -182,12 +181,12 @@ def history_figure(series: dict, palette: Palette):
     """One panel per scene/size/rays/query/threads, a line per spec over run
     dates, regressions marked."""
     def group(name):
-        p = name.split("/")
-        return "/".join(p[:3] + p[4:]) if len(p) == 6 else name
+        n = parse_name(name)
+        return "/".join(map(str, (n.scene, n.tris, n.rays, n.query, n.threads))) if n else name
 
     def spec(name):
-        p = name.split("/")
-        return p[3] if len(p) == 6 else name
+        n = parse_name(name)
+        return n.spec if n else name
 
     groups = group_by(series.items(), lambda kv: group(kv[0]))
     fig, axes = panels(len(groups), ncols=2, width=6.5, height=3.8, legend_width=3.0)
@@ -211,9 +210,9 @@ def history_figure(series: dict, palette: Palette):
     return fig
 
 
-def history_page(db, folder: Path) -> str:
-    from .html import e, page, save_figure, sortable_table
-
+def history_page(db, folder: Path, described: Catalogue) -> str:
+    """described: what the report's result files say about their structures
+    (the colours follow its family order, as on the report's other pages)."""
     conn = connect(db)
     try:
         machines = [m for (m,) in conn.execute(
@@ -229,7 +228,8 @@ def history_page(db, folder: Path) -> str:
             series = machine_series(conn, machine)
             body.append(f"<h2>Machine {e(machine)} ({e(str(cpu))}), {len(runs)} run(s)</h2>")
             if series:
-                palette = Palette(n.split("/")[3] for n in series if len(n.split("/")) == 6)
+                specs = {n.spec for n in map(parse_name, series) if n}
+                palette = Palette(described.families, {s: described.accelerator(s).family for s in specs})
                 fig = history_figure(series, palette)
                 save_figure(fig, folder, f"history-{i}")
                 body.append("<p class=\"caption\">Median rays per second per run; X marks a run slower than its "

@@ -5,17 +5,17 @@ opens from disk: no server, no external resources."""
 
 from __future__ import annotations
 
-import html
-import json
 import os
 import shutil
 import tempfile
 from pathlib import Path
 
 from . import plots
-from .load import load_all
-from .plots.panels import series
-from .style import FAMILY_COLORS, Palette
+from .history import history_page
+from .model import Catalogue, load_all
+from .page import e, page, save_figure, sortable_table
+from .stability import write_stability_page
+from .style import Palette
 
 CONTEXT_KEYS = [
     ("date", "date"), ("host_name", "host"), ("cpu_model", "CPU"), ("num_cpus", "CPUs"),
@@ -28,51 +28,6 @@ CONTEXT_KEYS = [
     ("sweep_file", "sweep file"), ("sweep_sha256", "sweep SHA-256"), ("shard", "shard"),
     ("raybench_reference", "accuracy reference"),
 ]
-
-STYLE = """
-body { font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 1500px; padding: 0 1em; color: #222; }
-h1 { margin-bottom: 0.2em; } h2 { margin-top: 1.6em; border-bottom: 1px solid #ddd; padding-bottom: 0.2em; }
-nav { display: flex; flex-wrap: wrap; gap: 0.3em 1.2em; }
-.scroll { overflow-x: auto; }
-table { border-collapse: collapse; font-size: 0.85em; }
-th, td { border: 1px solid #ddd; padding: 0.25em 0.5em; text-align: left; }
-td.num { text-align: right; font-variant-numeric: tabular-nums; }
-th.sort { cursor: pointer; background: #f4f4f4; user-select: none; }
-th.sort[aria-sort=ascending]::after { content: " \\25B2"; } th.sort[aria-sort=descending]::after { content: " \\25BC"; }
-table.context th { background: #f4f4f4; width: 12em; }
-img { max-width: 100%; height: auto; border: 1px solid #eee; }
-.note { background: #fff8e1; border-left: 4px solid #f0b400; padding: 0.5em 1em; }
-.caption { color: #555; margin: 0.3em 0 0.6em; }
-.swatch { display: inline-block; width: 0.9em; height: 0.9em; margin: 0 0.3em 0 1em; vertical-align: -0.1em; }
-.regression { color: #b00020; font-weight: bold; } .improvement { color: #1b7a1b; }
-"""
-
-# Click a header to sort by it; numbers sort by their data-v value.
-SORT_JS = """
-document.querySelectorAll("table.sortable").forEach(function (table) {
-  table.querySelectorAll("th.sort").forEach(function (th, col) {
-    th.addEventListener("click", function () {
-      var asc = th.getAttribute("aria-sort") !== "ascending";
-      table.querySelectorAll("th.sort").forEach(function (h) { h.removeAttribute("aria-sort"); });
-      th.setAttribute("aria-sort", asc ? "ascending" : "descending");
-      var body = table.tBodies[0], rows = Array.from(body.rows);
-      var key = function (r) { var c = r.cells[col]; return c.dataset.v !== undefined ? parseFloat(c.dataset.v) : c.textContent; };
-      rows.sort(function (a, b) {
-        var x = key(a), y = key(b), d = typeof x === "number" ? (isNaN(x) - isNaN(y)) || x - y : String(x).localeCompare(y);
-        return asc ? d : -d;
-      });
-      rows.forEach(function (r) { body.appendChild(r); });
-    });
-  });
-});
-"""
-
-e = html.escape
-
-
-def page(title, body):
-    return (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{e(title)}</title>"
-            f"<style>{STYLE}</style></head>\n<body>\n{body}\n<script>{SORT_JS}</script>\n</body></html>\n")
 
 
 def _context_value(key, value):
@@ -97,23 +52,6 @@ def context_table(results):
     return f"<table class=\"context\">{head}{''.join(rows)}</table>"
 
 
-def sortable_table(columns, rows, table_id):
-    """columns: [(title, is_number)]; rows: lists of values (numbers as floats or None)."""
-    head = "".join(f"<th class=\"sort\">{e(t)}</th>" for t, _ in columns)
-    body = []
-    for row in rows:
-        cells = []
-        for (_, numeric), v in zip(columns, row):
-            if numeric:
-                shown = "" if v is None else f"{v:.4g}"
-                cells.append(f"<td class=\"num\" data-v=\"{'NaN' if v is None else repr(float(v))}\">{shown}</td>")
-            else:
-                cells.append(f"<td>{e(str(v))}</td>")
-        body.append("<tr>" + "".join(cells) + "</tr>")
-    return (f"<div class=\"scroll\"><table class=\"sortable\" id=\"{table_id}\"><thead><tr>{head}</tr></thead>"
-            f"<tbody>{''.join(body)}</tbody></table></div>")
-
-
 BENCHMARK_COLUMNS = [
     ("scene", False), ("triangles", True), ("rays", False), ("spec", False), ("query", False), ("threads", True),
     ("median time (ms)", True), ("repetitions", True), ("rays/s", True), ("build (s)", True), ("memory (MiB)", True),
@@ -130,12 +68,6 @@ def benchmark_row(b):
             b.counter("sah_cost"), b.error_rate, b.counter("max_rel_t_error"), b.counter("p99_rel_t_error")]
 
 
-def save_figure(fig, folder: Path, stem: str):
-    """The PNG and, beside it, the series it shows (for scripts and tests)."""
-    fig.savefig(folder / f"{stem}.png", dpi=90)
-    (folder / f"{stem}.json").write_text(json.dumps({"panels": series(fig)}, indent=1, allow_nan=True))
-
-
 def plot_sections(benchmarks, palette, folder):
     sections = []
     for p in plots.ALL:
@@ -144,18 +76,19 @@ def plot_sections(benchmarks, palette, folder):
             content = f"<p class=\"note\">Not in these results. Provided by {e(p.provided_by)}.</p>"
         else:
             save_figure(fig, folder, p.id)
-            content = (f"<p class=\"caption\">{e(p.caption)}</p>"
+            content = (f"<p class=\"caption\">{e(p.caption_for(benchmarks))}</p>"
                        f"<img src=\"{p.id}.png\" alt=\"{e(p.title)}\"> <a href=\"{p.id}.json\">data</a>")
         sections.append((p.id, p.title, content))
     return sections
 
 
-def family_key(families):
-    return "".join(f"<span class=\"swatch\" style=\"background:{FAMILY_COLORS.get(f, '#17becf')}\"></span>{e(f)}"
-                   for f in sorted(families))
+def family_key(palette, families):
+    """The colour of each family measured, in the registry's order."""
+    return "".join(f"<span class=\"swatch\" style=\"background:{palette.color(f)}\"></span>{e(f)}"
+                   for f in palette.families if f in families)
 
 
-def index_page(results, benchmarks, sections, has_history, has_stability=False):
+def index_page(results, benchmarks, sections, palette, has_history, has_stability=False):
     nav = "".join(f"<a href=\"#{sid}\">{e(title)}</a>" for sid, title, _ in sections)
     nav += "<a href=\"#benchmarks\">All benchmarks</a>"
     if has_history:
@@ -165,7 +98,7 @@ def index_page(results, benchmarks, sections, has_history, has_stability=False):
     body = [
         "<h1>raybench report</h1>",
         f"<p>{len(benchmarks)} benchmarks from {len(results)} result file{'s' if len(results) != 1 else ''}. "
-        f"Colours: {family_key({b.family for b in benchmarks})}</p>",
+        f"Colours: {family_key(palette, {b.family for b in benchmarks})}</p>",
         f"<nav>{nav}</nav>",
         "<h2 id=\"context\">Run context</h2>", context_table(results),
     ]
@@ -193,17 +126,14 @@ def build_report(result_paths, out, history_db=None, stability=None):
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
     try:
         results, benchmarks = load_all(result_paths)
-        palette = Palette(b.spec for b in benchmarks)
+        described = Catalogue.merged(r.catalogue for r in results)
+        palette = Palette.of(benchmarks, described.families)
         if stability is not None:  # before the plots: a bad file fails fast
-            from .stability import write_stability_page
-
             write_stability_page(stability, tmp)
         sections = plot_sections(benchmarks, palette, tmp)
         if history_db is not None:
-            from .history import history_page  # sqlite only when asked for
-
-            (tmp / "history.html").write_text(history_page(history_db, tmp), encoding="utf-8")
-        (tmp / "index.html").write_text(index_page(results, benchmarks, sections, history_db is not None,
+            (tmp / "history.html").write_text(history_page(history_db, tmp, described), encoding="utf-8")
+        (tmp / "index.html").write_text(index_page(results, benchmarks, sections, palette, history_db is not None,
                                                    stability is not None), encoding="utf-8")
         os.chmod(tmp, 0o755)  # mkdtemp makes it private
         replace_dir(tmp, out)

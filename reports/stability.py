@@ -5,13 +5,11 @@ none, with each case's description and the property it checks."""
 
 from __future__ import annotations
 
-import html
 import json
 from pathlib import Path
 
-from .load import ResultsError, compiled_commit
-
-e = html.escape
+from .model import ResultsError, compiled_commit, wrong_answers
+from .page import e, page
 
 CASE_KEYS = ("id", "name", "description", "property", "rays", "results")
 RESULT_KEYS = ("configuration", "rays", "misses", "false_hits", "wrong_prim", "self_hits", "traversal_misses",
@@ -48,10 +46,6 @@ def load_stability(path):
             if missing:
                 raise ResultsError(f"{path}: case {case['id']}, {r.get('configuration', '?')}: no '{missing[0]}'")
     return data
-
-
-def wrong_answers(result):
-    return result["misses"] + result["false_hits"] + result["wrong_prim"]
 
 
 def cell(result, rays):
@@ -105,8 +99,6 @@ def cases_table(data):
 
 
 def stability_page(data):
-    from .html import page
-
     context = data.get("context", {})
     body = [
         f"<style>{STYLE}</style>",

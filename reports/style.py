@@ -1,36 +1,35 @@
-"""One colour per structure family, the same in every plot of a report;
-variants of a family differ by line style and marker."""
+"""One colour per structure family, the same in every plot of a report:
+the family's index in the registry's order (the results' `raybench` block,
+model.Catalogue) picks it, so the colours never depend on family names.
+Variants of a family differ by line style and marker."""
 
 from __future__ import annotations
 
 import itertools
+from typing import Iterable, Mapping
 
-FAMILY_COLORS = {
-    "brute": "#7f7f7f",
-    "grid": "#2ca02c",
-    "kdtree": "#ff7f0e",
-    "bvh": "#1f77b4",
-    "embree": "#d62728",
-    "cgal": "#9467bd",
-}
-OTHER_COLOR = "#17becf"
+# Indexed by the family's place in the registry; with the registry's order of
+# today (brute, grid, kdtree, bvh, embree, cgal) these are grey, green,
+# orange, blue, red and purple.
+COLORS = ["#7f7f7f", "#2ca02c", "#ff7f0e", "#1f77b4", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#bcbd22",
+          "#17becf"]
 LINESTYLES = ["-", "--", ":", "-."]
 MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*", "<", ">"]
 
 
-def family_of(spec: str) -> str:
-    return spec.split(":")[0]
-
-
 class Palette:
     """Styles for a report's specs, fixed once for all its plots so that a
-    spec looks the same everywhere."""
+    spec looks the same everywhere. families: the registry's order (a family
+    not in it comes after, by name); spec_families: each spec's family."""
 
-    def __init__(self, specs):
+    def __init__(self, families: Iterable[str], spec_families: Mapping[str, str]):
+        families = tuple(families)
+        self.families = families + tuple(sorted(set(spec_families.values()) - set(families)))
+        self._spec_families = dict(spec_families)
         self._styles = {}
         by_family: dict[str, list[str]] = {}
-        for spec in sorted(set(specs)):
-            by_family.setdefault(family_of(spec), []).append(spec)
+        for spec in sorted(spec_families):
+            by_family.setdefault(spec_families[spec], []).append(spec)
         for family, members in by_family.items():
             variants = itertools.product(LINESTYLES, MARKERS) if len(members) > len(MARKERS) else zip(
                 itertools.cycle(LINESTYLES), MARKERS
@@ -39,8 +38,14 @@ class Palette:
                 self._styles[spec] = {"color": self.color(family), "linestyle": ls, "marker": marker}
 
     @staticmethod
-    def color(family: str) -> str:
-        return FAMILY_COLORS.get(family, OTHER_COLOR)
+    def of(benchmarks, families: Iterable[str]) -> Palette:
+        return Palette(families, {b.spec: b.family for b in benchmarks})
+
+    def color(self, family: str) -> str:
+        i = self.families.index(family) if family in self.families else len(self.families)
+        return COLORS[i % len(COLORS)]
 
     def __call__(self, spec: str) -> dict:
-        return self._styles.get(spec, {"color": self.color(family_of(spec)), "linestyle": "-", "marker": "o"})
+        """A spec the palette was not made with gets the colour after every family's."""
+        return self._styles.get(spec, {"color": self.color(self._spec_families.get(spec, "")), "linestyle": "-",
+                                       "marker": "o"})

@@ -6,9 +6,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 
-from .load import ResultsError, compiled_commit, load_results
-
-DEFAULT_BASELINE = "embree:quality=medium"
+from .model import BASELINE, ResultsError, compiled_commit, load_results
 
 
 def _fmt(v, digits=3):
@@ -24,7 +22,7 @@ def _rate(b):
     return r / 1e6 if r else None
 
 
-def speed_table(paths, baseline=DEFAULT_BASELINE, warn=None) -> str:
+def speed_table(paths, baseline=BASELINE, warn=None) -> str:
     """One table per (scene, size, ray kind, threads): a row per spec with
     closest and any Mrays/s and their ratios to `baseline`, build seconds and
     build speed as a ratio (baseline build time / this build time), bytes per

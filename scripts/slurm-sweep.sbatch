@@ -7,8 +7,8 @@
 # The shards are disjoint and together cover the sweep; join them with a job
 # that waits for the whole array (scripts/sweep --slurm N does both):
 #
-#   sbatch --dependency=afterok:ARRAY_JOB_ID --wrap \
-#       "build/bin/raybench merge OUTDIR/shard-*.json --out OUTDIR/results.json"
+#   sbatch --dependency=afterok:ARRAY_JOB_ID --chdir=REPO --wrap \
+#       "python3 -m reports merge OUTDIR/shard-*.json --out OUTDIR/results.json"
 #
 # Run from the repository root (sbatch keeps the submission directory).
 #SBATCH --job-name=raybench-sweep

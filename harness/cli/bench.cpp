@@ -1,9 +1,7 @@
 // `raybench bench --config SWEEP.toml [--out RESULTS.json] [--filter REGEX]
 //                 [--threads T] [--shard i/N] [--cache DIR]`
-// `raybench merge A.json B.json ... --out ALL.json`
 #include <memory>
 
-#include "bench/merge.h"
 #include "bench/run.h"
 #include "commands.h"
 
@@ -27,15 +25,6 @@ void add_bench(CLI::App& app) {
         if (*threads > 0) o->threads = *threads;
         if (const int rc = run_bench(*o); rc != 0) throw CLI::RuntimeError(rc);
     });
-}
-
-void add_merge(CLI::App& app) {
-    auto inputs = std::make_shared<std::vector<std::string>>();
-    auto out = std::make_shared<std::string>();
-    CLI::App* cmd = app.add_subcommand("merge", "Join the result files of a sweep's shards");
-    cmd->add_option("inputs", *inputs, "result files (.json)")->required();
-    cmd->add_option("--out", *out, "merged result file")->required();
-    cmd->callback([inputs, out] { merge_results(*inputs, *out); });
 }
 
 }  // namespace raybench::cli

@@ -10,8 +10,6 @@ void add_gen(CLI::App& app);
 void add_rays(CLI::App& app);
 void add_trace(CLI::App& app);
 void add_bench(CLI::App& app);
-void add_merge(CLI::App& app);
-void add_advise(CLI::App& app);
 void add_simplify(CLI::App& app);
 void add_stability(CLI::App& app);
 

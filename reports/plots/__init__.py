@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+from ..model import BASELINE
 from . import accuracy, amortization, build, grid_resolution, memory, scaling, throughput, traversal
 
 
@@ -16,15 +17,38 @@ class Plot:
     make: Callable
     caption: str
     provided_by: str  # shown instead of the plot when its data is absent
+    note: Callable | None = None  # benchmarks -> what the caption adds about them (from their traits)
+
+    def caption_for(self, benchmarks) -> str:
+        note = self.note(benchmarks) if self.note else ""
+        return f"{self.caption} {note}" if note else self.caption
+
+
+def _families(benchmarks, keep):
+    """The families of the benchmarks whose traits pass `keep`, in order of appearance."""
+    return ", ".join(dict.fromkeys(b.family for b in benchmarks if keep(b.traits)))
+
+
+def counting_note(benchmarks):
+    counting = _families(benchmarks, lambda t: t.in_house)
+    others = _families(benchmarks, lambda t: t.in_house is False)
+    if not counting:
+        return ""
+    return f"Here: {counting}" + (f"; {others} cannot count theirs." if others else ".")
+
+
+def watertight_note(benchmarks):
+    specs = ", ".join(dict.fromkeys(b.spec for b in benchmarks if b.traits.watertight))
+    return f"Watertight by construction (no leaks through shared edges and vertices): {specs}." if specs else ""
 
 
 ALL = [
     Plot("throughput", "Rays per second", throughput.throughput,
          "Speed against scene size (log-log), each structure at its lowest thread count.",
          "any sweep, e.g. scripts/sweeps/quick.toml"),
-    Plot("throughput_ratio", "Rays per second relative to Embree", throughput.throughput_ratio,
-         f"Speed divided by {throughput.BASELINE}'s on the same scene, size, query and threads; above 1 is faster.",
-         f"a sweep that includes {throughput.BASELINE} (scripts/sweeps/quick.toml, nightly.toml, full.toml)"),
+    Plot("throughput_ratio", f"Rays per second relative to {BASELINE}", throughput.throughput_ratio,
+         f"Speed divided by {BASELINE}'s on the same scene, size, query and threads; above 1 is faster.",
+         f"a sweep that includes {BASELINE} (scripts/sweeps/quick.toml, nightly.toml, full.toml)"),
     Plot("build_time", "Build time", build.build_time,
          "Build time against triangle count (log-log); the legend gives the least-squares exponent k of N^k.",
          "any sweep; the exponent needs two or more sizes (scripts/sweeps/nightly.toml, full.toml)"),
@@ -32,11 +56,11 @@ ALL = [
          "Bytes per triangle: the structure plus the triangles it keeps.",
          "any sweep, e.g. scripts/sweeps/quick.toml"),
     Plot("nodes_per_ray", "Nodes visited per ray", traversal.nodes_per_ray,
-         "From the counting traversal, in-house structures only.",
-         "a sweep with in-house structures (grid, kdtree, bvh, brute)"),
+         "From the counting traversal, which raybench's own structures have.",
+         "a sweep with one of raybench's own structures (`raybench list`)", counting_note),
     Plot("tris_per_ray", "Triangles tested per ray", traversal.tris_per_ray,
-         "From the counting traversal, in-house structures only.",
-         "a sweep with in-house structures (grid, kdtree, bvh, brute)"),
+         "From the counting traversal, which raybench's own structures have.",
+         "a sweep with one of raybench's own structures (`raybench list`)", counting_note),
     Plot("grid_resolution", "Grid resolution", grid_resolution.grid_resolution,
          "Uniform grid speed and memory against resolution at the largest size; res=auto as level lines.",
          "a sweep with two or more fixed grid resolutions (scripts/sweeps/full.toml)"),
@@ -45,7 +69,7 @@ ALL = [
          "a sweep with kdtree:split=median and kdtree:split=mom (scripts/sweeps/nightly.toml, full.toml)"),
     Plot("speed_accuracy_front", "Speed against accuracy", accuracy.speed_accuracy_front,
          "Each configuration at the largest size; the black line is the Pareto front, faded points are dominated.",
-         "scripts/sweeps/tradeoff.toml"),
+         "scripts/sweeps/tradeoff.toml", watertight_note),
     Plot("total_time", "Total time: build plus N rays", amortization.total_time,
          "Build time plus N times the measured time per ray; circles mark where a SAH build starts to pay.",
          "any sweep, e.g. scripts/sweeps/quick.toml"),

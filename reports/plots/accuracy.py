@@ -36,7 +36,7 @@ def speed_accuracy_front(benchmarks, palette):
         ax.set_xscale("symlog", linthresh=1.0 / max(b.counter("rays") for b in g))
         ax.set_xlim(left=0)
         ax.set_yscale("log")
-        ax.set_xlabel("error rate (misses + false hits + wrong triangle) / rays")
+        ax.set_xlabel("error rate: wrong answers / rays (simplified mesh: or p99 hit distance / diagonal)")
         ax.set_ylabel("rays per second")
         ax.set_title(panel_title(scene, rays, query, f"{g[0].triangles:.0f} triangles"), fontsize="medium")
         ax.grid(True, which="both", alpha=0.3)

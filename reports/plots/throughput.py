@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
+from ..model import BASELINE, is_baseline
 from .panels import at_base_threads, panel_title, size_figure
-
-BASELINE = "embree:quality=medium"
 
 
 def _key(b):
@@ -21,10 +20,10 @@ def throughput(benchmarks, palette):
 
 
 def baseline_label(benchmarks):
-    """The canonical label of `embree:quality=medium` (the sweep may spell it
-    with its defaults), or None if it was not measured."""
+    """The canonical label of the baseline (the sweep may spell it with its
+    defaults), or None if it was not measured."""
     for b in benchmarks:
-        if b.spec == BASELINE or (b.family == "embree" and b.spec == "embree"):
+        if is_baseline(b.spec):
             return b.label
     return None
 

@@ -2,7 +2,10 @@
 against values computed here from the JSON), absent data gives a note, the
 report is atomic and opens in headless Chromium without errors."""
 
+import argparse
+import contextlib
 import copy
+import io
 import json
 import math
 import os
@@ -13,16 +16,20 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO))
 
+from test_design_doc import first_column, section  # noqa: E402
+
 from reports import plots  # noqa: E402
+from reports.__main__ import main, parser  # noqa: E402
 from reports.html import build_report  # noqa: E402
-from reports.load import load_all  # noqa: E402
-from reports.style import Palette  # noqa: E402
+from reports.model import COUNTERS, load_all  # noqa: E402
+from reports.style import COLORS, Palette  # noqa: E402
 
 # spec -> (canonical label, rays/s at 1k triangles, build exponent k, errors per 1000 rays)
 SPECS = {
@@ -92,6 +99,22 @@ def write(path, data):
     return str(path)
 
 
+def reports_cli(*args, ok=True):
+    """`python3 -m reports ARGS` in this process (matplotlib and scipy load
+    once): its exit code, stdout and stderr. With ok, a non-zero exit fails
+    the test showing stderr."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            rc = main([str(a) for a in args])
+        except SystemExit as e:  # argparse: --help, a bad flag
+            rc = e.code
+    r = SimpleNamespace(returncode=rc, stdout=out.getvalue(), stderr=err.getvalue())
+    if ok and rc != 0:
+        pytest.fail(f"python3 -m reports {' '.join(map(str, args))} exited {rc}:\n{r.stderr}", pytrace=False)
+    return r
+
+
 @pytest.fixture(scope="module")
 def results_file(tmp_path_factory):
     return write(tmp_path_factory.mktemp("results") / "results.json", make_results())
@@ -99,8 +122,8 @@ def results_file(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def figures(results_file):
-    _, bs = load_all([results_file])
-    palette = Palette(b.spec for b in bs)
+    runs, bs = load_all([results_file])
+    palette = Palette.of(bs, runs[0].catalogue.families)
     return {p.id: p.make(bs, palette) for p in plots.ALL}
 
 
@@ -261,3 +284,45 @@ def test_table_sorts_on_click(report):
     values = [float(re.findall(r"<td[^>]*?(?:data-v=\"([^\"]*)\")?>", row)[col - 1]) for row in rows]
     assert len(values) == len(SPECS) * len(TRIS) * 4
     assert values == sorted(values)
+
+
+def test_every_flag_of_every_reports_command_is_documented():
+    """As test_design_doc does for raybench: each `python3 -m reports COMMAND`
+    has its section, and its table lists exactly the command's flags."""
+    commands = next(a for a in parser()._actions if isinstance(a, argparse._SubParsersAction)).choices
+    assert {"build", "compare", "history", "table", "advise", "merge"} <= set(commands)
+    for command, sub in commands.items():
+        flags = {o for a in sub._actions for o in a.option_strings if o.startswith("--")} - {"--help"}
+        heading = f"#### `python3 -m reports {command}`"
+        section(heading)
+        listed = {n for n in first_column(heading) if n.startswith("--")}
+        assert sorted(flags - listed) == [], f"python3 -m reports {command} has flags DESIGN.md does not list"
+        assert sorted(listed - flags) == [], f"DESIGN.md lists flags python3 -m reports {command} does not have"
+
+
+def test_the_models_counters_are_the_documented_ones():
+    assert sorted(COUNTERS) == sorted(first_column("### Counters"))
+
+
+def test_colours_and_captions_follow_the_raybench_block(tmp_path, report):
+    specs = ["bvh:split=median", "grid:res=8", "cgal", "brute:kernel=mt"]
+    data = make_results(reps=2, specs=specs, tris=[1000, 10000], threads=(1,), queries=("closest",))
+    families = ["cgal", "octree", "bvh", "grid", "brute", "kdtree", "embree"]  # not the order of old files
+    data["raybench"] = {"families": families, "scenes": {}, "accelerators": {
+        spec: {"canonical": SPECS[spec][0], "family": spec.split(":")[0], "in_house": spec != "cgal",
+               "watertight": spec == "cgal", "kernel": None if spec == "cgal" else "mt",
+               "robust": None if spec.startswith(("cgal", "brute")) else True} for spec in specs}}
+    path = write(tmp_path / "r.json", data)
+    runs, bs = load_all([path])
+    palette = Palette.of(bs, runs[0].catalogue.families)
+    for spec in specs:  # a family's colour is its index in the block's families
+        assert palette(spec)["color"] == COLORS[families.index(spec.split(":")[0])]
+    page = (build_report([path], tmp_path / "report") / "index.html").read_text()
+    swatches = re.findall(r'style="background:(#\w+)"></span>(\w+)', page)
+    assert swatches == [(COLORS[families.index(f)], f) for f in ("cgal", "bvh", "grid", "brute")]
+    assert "cgal cannot count theirs." in page
+    assert "Watertight by construction (no leaks through shared edges and vertices): cgal." in page
+    # Old files: in-house where the counting traversal's counters are; watertightness unknown.
+    old = (report / "index.html").read_text()
+    assert "Here: brute, grid, kdtree, bvh; embree, cgal cannot count theirs." in old
+    assert "Watertight by construction" not in old

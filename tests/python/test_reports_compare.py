@@ -1,26 +1,17 @@
 """reports compare: a real 20% slowdown is flagged, noise alone is not;
 other machines are refused unless forced; garbage exits 2."""
 
-import contextlib
-import io
 import json
 import math
 import random
-from types import SimpleNamespace
 
 import pytest
 
-from test_reports import make_results, write
-
-from reports.__main__ import main
+from test_reports import make_results, reports_cli, write
 
 
 def compare(*args):
-    """python3 -m reports compare ARGS, in this process (scipy loads once)."""
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        rc = main(["compare", *map(str, args)])
-    return SimpleNamespace(returncode=rc, stdout=out.getvalue(), stderr=err.getvalue())
+    return reports_cli("compare", *args, ok=False)
 
 
 def slowed(data, factor, names, seed=7, noise=0.02):

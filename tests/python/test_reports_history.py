@@ -2,8 +2,6 @@
 the database as it was), check flags a slowdown against the earlier runs on
 the same machine only, and the report gains a history page."""
 
-import contextlib
-import io
 import json
 import os
 import signal
@@ -11,22 +9,17 @@ import sqlite3
 import subprocess
 import sys
 import time
-from types import SimpleNamespace
 
 import pytest
 
-from test_reports import REPO, make_results, write
+from test_reports import REPO, make_results, reports_cli, write
 from test_reports_compare import SMALL, slowed
 
-from reports.__main__ import main
 from reports.html import build_report
 
 
 def history(*args):
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        rc = main(["history", *map(str, args)])
-    return SimpleNamespace(returncode=rc, stdout=out.getvalue(), stderr=err.getvalue())
+    return reports_cli("history", *args, ok=False)
 
 
 def nightly(tmp_path, day, seed, machine="00112233aabbccdd", factor=1.0, names=()):

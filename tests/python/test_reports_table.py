@@ -1,22 +1,16 @@
 """`python3 -m reports table`: the speed table against a baseline, checked
 against the model the synthetic result file was made from."""
 
-import contextlib
-import io
 import math
 
 import pytest
 
-from test_reports import RAYS, SPECS, build_seconds, make_results, write
-
-from reports.__main__ import main
+from test_reports import RAYS, SPECS, build_seconds, make_results, reports_cli, write
 
 
 def table(*args):
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = main(["table", *args])
-    return code, out.getvalue(), err.getvalue()
+    r = reports_cli("table", *args, ok=False)
+    return r.returncode, r.stdout, r.stderr
 
 
 def rows(text):

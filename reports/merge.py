@@ -1,0 +1,110 @@
+"""`python3 -m reports merge`: joins the result files of a sweep's shards
+into one result file, still Google Benchmark's JSON (its tools/compare.py
+reads it), written atomically. Refuses files from different machines or
+sweep files, and a benchmark in two files (DESIGN.md)."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import secrets
+from pathlib import Path
+
+from .model import BLOCK, ResultsError, check_disjoint, entry_name, read_result_file, results_from
+
+
+def _context_text(data, key) -> str:
+    value = data["context"].get(key)
+    return value if isinstance(value, str) else ""
+
+
+def _merged_block(paths, files):
+    """The `raybench` blocks as one: the same families, every accelerator
+    and scene of every file (the same entry where two files have one)."""
+    blocks = [(path, data.get(BLOCK)) for path, data in zip(paths, files)]
+    if all(b is None for _, b in blocks):
+        return None
+    first_path, first = blocks[0]
+    for path, b in blocks:
+        if (b is None) != (first is None):
+            with_block = path if b is not None else first_path
+            raise ResultsError(f"{path}: written by another raybench than {first_path} (only {with_block} has a "
+                               f"'{BLOCK}' block)")
+        if b.get("families") != first.get("families"):
+            raise ResultsError(f"{path}: {BLOCK}.families differ from {first_path}'s (another raybench build)")
+    merged = dict(first)
+    for key in ("accelerators", "scenes"):
+        joined = {}
+        for path, b in blocks:
+            for name, entry in b.get(key, {}).items():
+                if name in joined and joined[name] != entry:
+                    raise ResultsError(f"{path}: {BLOCK}.{key}['{name}'] differs from an earlier file's")
+                joined[name] = entry
+        merged[key] = joined
+    return merged
+
+
+def merge(paths) -> dict:
+    """The first file's context (`shard`: `merged from N files`), every
+    file's benchmarks in order, and their `raybench` blocks joined."""
+    if not paths:
+        raise ResultsError("no input files")
+    files = [read_result_file(p) for p in paths]
+    for path, data in zip(paths, files):
+        results_from(data, path, warn=lambda m: None)  # what the other commands will read of it
+    machine, sweep = _context_text(files[0], "machine_fingerprint"), _context_text(files[0], "sweep_sha256")
+    for path, data in zip(paths[1:], files[1:]):
+        if _context_text(data, "machine_fingerprint") != machine:
+            raise ResultsError(f"{path}: measured on another machine than {paths[0]} (fingerprint "
+                               f"{_context_text(data, 'machine_fingerprint')} vs {machine}); results from different "
+                               "machines are not comparable")
+        if _context_text(data, "sweep_sha256") != sweep:
+            raise ResultsError(f"{path}: from another sweep file than {paths[0]}")
+    check_disjoint((path, map(entry_name, data["benchmarks"])) for path, data in zip(paths, files))
+    merged = dict(files[0])
+    merged["context"] = {**files[0]["context"], "shard": f"merged from {len(paths)} files"}
+    merged["benchmarks"] = [e for data in files for e in data["benchmarks"]]
+    block = _merged_block(paths, files)
+    if block is not None:
+        merged[BLOCK] = block
+    return merged
+
+
+def _strict(value):
+    """NaN and infinities as null, as raybench writes them: strict JSON."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _strict(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_strict(v) for v in value]
+    return value
+
+
+def write_atomically(path, text: str):
+    """Writes a temporary file beside `path` and renames it over it, so no
+    reader ever sees half a file and a failure leaves `path` as it was. A
+    path that exists and is not a regular file (/dev/null, a FIFO) is
+    written in place."""
+    path = Path(path)
+    if path.is_dir():
+        raise ResultsError(f"{path}: is a folder, not a file")
+    if path.exists() and not path.is_file():
+        path.write_text(text, encoding="utf-8")
+        return
+    temp = path.with_name(f"{path.name}.tmp{os.getpid()}.{secrets.token_hex(4)}")
+    try:
+        with open(temp, "x", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(temp, path)
+    except OSError as e:
+        temp.unlink(missing_ok=True)
+        raise ResultsError(f"{path}: cannot write ({e.strerror})") from None
+    except BaseException:
+        temp.unlink(missing_ok=True)
+        raise
+
+
+def merge_files(paths, out):
+    write_atomically(out, json.dumps(_strict(merge(paths)), indent=2) + "\n")

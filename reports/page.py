@@ -1,0 +1,79 @@
+"""What every page of the report shares: the HTML frame with its style and
+the script that sorts tables, sortable tables, and saving a figure with the
+series it shows. The pages themselves (html, history, stability) import it."""
+
+from __future__ import annotations
+
+import html
+import json
+from pathlib import Path
+
+from .plots.panels import series
+
+STYLE = """
+body { font-family: system-ui, sans-serif; margin: 1.5em auto; max-width: 1500px; padding: 0 1em; color: #222; }
+h1 { margin-bottom: 0.2em; } h2 { margin-top: 1.6em; border-bottom: 1px solid #ddd; padding-bottom: 0.2em; }
+nav { display: flex; flex-wrap: wrap; gap: 0.3em 1.2em; }
+.scroll { overflow-x: auto; }
+table { border-collapse: collapse; font-size: 0.85em; }
+th, td { border: 1px solid #ddd; padding: 0.25em 0.5em; text-align: left; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; }
+th.sort { cursor: pointer; background: #f4f4f4; user-select: none; }
+th.sort[aria-sort=ascending]::after { content: " \\25B2"; } th.sort[aria-sort=descending]::after { content: " \\25BC"; }
+table.context th { background: #f4f4f4; width: 12em; }
+img { max-width: 100%; height: auto; border: 1px solid #eee; }
+.note { background: #fff8e1; border-left: 4px solid #f0b400; padding: 0.5em 1em; }
+.caption { color: #555; margin: 0.3em 0 0.6em; }
+.swatch { display: inline-block; width: 0.9em; height: 0.9em; margin: 0 0.3em 0 1em; vertical-align: -0.1em; }
+.regression { color: #b00020; font-weight: bold; } .improvement { color: #1b7a1b; }
+"""
+
+# Click a header to sort by it; numbers sort by their data-v value.
+SORT_JS = """
+document.querySelectorAll("table.sortable").forEach(function (table) {
+  table.querySelectorAll("th.sort").forEach(function (th, col) {
+    th.addEventListener("click", function () {
+      var asc = th.getAttribute("aria-sort") !== "ascending";
+      table.querySelectorAll("th.sort").forEach(function (h) { h.removeAttribute("aria-sort"); });
+      th.setAttribute("aria-sort", asc ? "ascending" : "descending");
+      var body = table.tBodies[0], rows = Array.from(body.rows);
+      var key = function (r) { var c = r.cells[col]; return c.dataset.v !== undefined ? parseFloat(c.dataset.v) : c.textContent; };
+      rows.sort(function (a, b) {
+        var x = key(a), y = key(b), d = typeof x === "number" ? (isNaN(x) - isNaN(y)) || x - y : String(x).localeCompare(y);
+        return asc ? d : -d;
+      });
+      rows.forEach(function (r) { body.appendChild(r); });
+    });
+  });
+});
+"""
+
+e = html.escape
+
+
+def page(title, body):
+    return (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{e(title)}</title>"
+            f"<style>{STYLE}</style></head>\n<body>\n{body}\n<script>{SORT_JS}</script>\n</body></html>\n")
+
+
+def sortable_table(columns, rows, table_id):
+    """columns: [(title, is_number)]; rows: lists of values (numbers as floats or None)."""
+    head = "".join(f"<th class=\"sort\">{e(t)}</th>" for t, _ in columns)
+    body = []
+    for row in rows:
+        cells = []
+        for (_, numeric), v in zip(columns, row):
+            if numeric:
+                shown = "" if v is None else f"{v:.4g}"
+                cells.append(f"<td class=\"num\" data-v=\"{'NaN' if v is None else repr(float(v))}\">{shown}</td>")
+            else:
+                cells.append(f"<td>{e(str(v))}</td>")
+        body.append("<tr>" + "".join(cells) + "</tr>")
+    return (f"<div class=\"scroll\"><table class=\"sortable\" id=\"{table_id}\"><thead><tr>{head}</tr></thead>"
+            f"<tbody>{''.join(body)}</tbody></table></div>")
+
+
+def save_figure(fig, folder: Path, stem: str):
+    """The PNG and, beside it, the series it shows (for scripts and tests)."""
+    fig.savefig(folder / f"{stem}.png", dpi=90)
+    (folder / f"{stem}.json").write_text(json.dumps({"panels": series(fig)}, indent=1, allow_nan=True))
