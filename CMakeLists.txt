@@ -5,6 +5,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Release is CMake's -O3 -DNDEBUG for GCC (CMAKE_CXX_FLAGS_RELEASE, left to the user).
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -25,7 +26,6 @@ add_compile_options(-Wall -Wextra)
 # through (measured: 30 of 999 rays through a shared edge). Every kernel's
 # arithmetic is then exactly what its source says.
 add_compile_options(-ffp-contract=off)
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 if(RAYBENCH_MARCH)
   add_compile_options(-march=${RAYBENCH_MARCH})
 endif()
@@ -46,8 +46,7 @@ find_package(embree 3.13 REQUIRED)
 find_package(CGAL REQUIRED)
 # CGAL ships a FindOpenMesh.cmake of its own; take OpenMesh's config instead.
 find_package(OpenMesh CONFIG REQUIRED)
-find_package(benchmark REQUIRED)
-find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)  # `raybench bench` runs on it
 find_package(TBB REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -60,5 +59,6 @@ add_subdirectory(datasets_gen)
 add_subdirectory(harness)
 
 if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()

@@ -706,4 +706,9 @@ void write_mesh(const Mesh& mesh, const std::string& path) {
     out.commit();
 }
 
+std::string openmesh_version() {
+    return std::to_string(OM_VERSION >> 16) + "." + std::to_string((OM_VERSION >> 8) & 0xff) + "." +
+           std::to_string(OM_VERSION & 0xff);
+}
+
 }  // namespace raybench

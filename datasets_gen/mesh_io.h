@@ -21,4 +21,7 @@ Mesh read_mesh(const std::string& path);
 /// extension.
 void write_mesh(const Mesh& mesh, const std::string& path);
 
+/// The OpenMesh version the readers and writers were compiled against, e.g. "9.0.0".
+std::string openmesh_version();
+
 }  // namespace raybench

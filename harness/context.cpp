@@ -9,10 +9,9 @@
 #include <sstream>
 #include <thread>
 
-#include <OpenMesh/Core/System/config.h>
-
 #include "build_info.h"
 #include "external/embree_accel.h"
+#include "mesh_io.h"
 
 namespace raybench {
 namespace {
@@ -108,8 +107,7 @@ std::vector<std::pair<std::string, std::string>> run_context() {
         {"embree_version", embree_version()},
         {"embree_isa", embree_native_isa()},  // what `isa=native` resolves to; a spec may name another
         {"cgal_version", RAYBENCH_CGAL_VERSION},  // header-only: the version compiled in
-        {"openmesh_version", std::to_string(OM_VERSION >> 16) + "." + std::to_string((OM_VERSION >> 8) & 0xff) + "." +
-                                 std::to_string(OM_VERSION & 0xff)},
+        {"openmesh_version", openmesh_version()},
     };
     // The source tree moved on since the build (or was never a repository:
     // then nothing is said).
