@@ -1,5 +1,6 @@
 add_library(accels STATIC
   spec.cpp
+  params.cpp
   registry.cpp
   bvh/builder.cpp
   bvh/median_builder.cpp

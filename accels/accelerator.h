@@ -17,6 +17,9 @@ namespace raybench {
 
 enum class Query { closest, any };
 
+/// `closest` or `any`, as on the command line and in benchmark names.
+constexpr const char* query_name(Query q) { return q == Query::closest ? "closest" : "any"; }
+
 class Accelerator {
 public:
     virtual ~Accelerator() = default;

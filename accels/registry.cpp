@@ -26,21 +26,42 @@ AcceleratorFactory kernel_templated() {
     };
 }
 
+/// An in-house structure: each configuration of `bases` with the two float
+/// kernels and double Möller–Trumbore (wt64 is the stability reference itself).
+AcceleratorTraits in_house(AcceleratorTraits::Robustness robustness, std::vector<std::string> bases,
+                           std::string robust_key = {}) {
+    return {true, false, "kernel", robustness, std::move(robust_key), [bases = std::move(bases)] {
+                std::vector<std::string> out;
+                for (const std::string& base : bases)
+                    for (const char* kernel : {"mt", "wt", "mt64"})
+                        out.push_back(base + (base.find(':') == std::string::npos ? ":" : ",") + "kernel=" + kernel);
+                return out;
+            }};
+}
+
+using Robustness = AcceleratorTraits::Robustness;
+
 }  // namespace
 
 const std::vector<AcceleratorInfo>& accelerator_registry() {
     static const std::vector<AcceleratorInfo> registry = {
-        {"brute", "every triangle against every ray (the baseline)", {kernel_param()}, kernel_templated<BruteForce>()},
+        {"brute", "every triangle against every ray (the baseline)", {kernel_param()}, kernel_templated<BruteForce>(),
+         in_house(Robustness::none, {"brute"})},
         {"grid", "uniform grid, 3D-DDA traversal (Amanatides & Woo; compact cells of Lagae & Dutre)",
-         grid_param_info(), kernel_templated<Grid>()},
+         grid_param_info(), kernel_templated<Grid>(), in_house(Robustness::always, {"grid:res=auto"})},
         {"kdtree", "kd-tree: spatial middle, object median (nth_element or median of medians) or SAH "
-         "(Wald & Havran 2006, perfect splits)", kdtree_params(), kernel_templated<KdTree>()},
+         "(Wald & Havran 2006, perfect splits)", kdtree_params(), kernel_templated<KdTree>(),
+         in_house(Robustness::always, {"kdtree:split=sah"})},
         {"bvh", "bounding volume hierarchy: median, binned SAH or sweep SAH build, binary or wide nodes",
-         bvh_params(), make_bvh},
+         bvh_params(), make_bvh,
+         in_house(Robustness::switchable, {"bvh:split=sah-binned,robust=1", "bvh:split=sah-binned,robust=0"},
+                  "robust")},
         {"embree", "Intel Embree " + embree_version() + " (its BVH and traversal; Embree ignores quality=high in robust mode)",
-         embree_params(), make_embree},
+         embree_params(), make_embree,
+         {false, false, "", Robustness::switchable, "robust", embree_stability_configurations}},
         {"cgal", "CGAL 5.5 AABB_tree (first_intersection, do_intersect); kernel= is CGAL's geometric kernel",
-         {cgal_kernel_param()}, make_cgal_accelerator},
+         {cgal_kernel_param()}, make_cgal_accelerator,
+         {false, true, "", Robustness::none, "", [] { return std::vector<std::string>{"cgal"}; }}},
     };
     return registry;
 }

@@ -4,10 +4,12 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "core/params.h"
 #include "kernels/kernel.h"
 
 namespace raybench {
@@ -17,18 +19,6 @@ class Mesh;
 
 struct SpecError : std::runtime_error {
     using std::runtime_error::runtime_error;
-};
-
-/// One `key=value` a structure accepts. A value is one of `words`, or (when
-/// `number` is set) a number in [min, max].
-struct ParamInfo {
-    enum class Number { none, integer, real };
-    std::string key;
-    std::string default_value;
-    std::string help;
-    std::vector<std::string> words = {};
-    Number number = Number::none;
-    double min = 0, max = 0;
 };
 
 /// A spec checked against its schema, with every parameter filled in.
@@ -57,11 +47,31 @@ struct BuildOptions {
 using AcceleratorFactory =
     std::function<std::unique_ptr<Accelerator>(const Spec&, const Mesh&, const BuildOptions&)>;
 
+/// What the harness, the stability catalogue and the results need to know of
+/// a structure beyond its parameters, so that none of them matches names.
+struct AcceleratorTraits {
+    /// raybench's own: it breaks equal-t ties by the lower primitive index and
+    /// has a counting build of its traversal.
+    bool in_house = true;
+    /// Exact predicates (CGAL): no leaks, whatever its parameters.
+    bool exact_predicates = false;
+    /// The parameter naming raybench's triangle kernel (`kernel`), if any.
+    std::string kernel_key = {};
+    /// How its traversal stands to rounding: no traversal (brute force, and
+    /// CGAL whose predicates are exact), always robust, or switched by the
+    /// 0/1 parameter `robust_key`.
+    enum class Robustness { none, always, switchable } robustness = Robustness::none;
+    std::string robust_key = {};
+    /// The configurations `raybench stability` runs by default.
+    std::function<std::vector<std::string>()> stability_configurations = {};
+};
+
 struct AcceleratorInfo {
-    std::string name;
+    std::string name;  ///< also its family in results and reports
     std::string help;
     std::vector<ParamInfo> params;
     AcceleratorFactory make;
+    AcceleratorTraits traits = {};
 };
 
 /// Every structure raybench knows, in the order `raybench list` prints them.
@@ -71,9 +81,19 @@ const std::vector<AcceleratorInfo>& accelerator_registry();
 /// (listing the valid ones), a bad value (listing what is allowed).
 Spec parse_spec(const std::string& text);
 
-/// The values a parameter accepts, e.g. "mt, wt, mt64" or "auto, an integer
-/// in [1, 4096]", joined by `separator`.
-std::string describe_values(const ParamInfo& param, const std::string& separator = ", ");
+/// The registry entry of a parsed spec.
+const AcceleratorInfo& info_of(const Spec& spec);
+
+/// The raybench triangle kernel the spec picks; none for Embree and CGAL.
+std::optional<KernelKind> spec_kernel(const Spec& spec);
+
+/// Whether the traversal is robust (Ize 2013); none where there is no
+/// traversal to be robust or not (brute force, CGAL).
+std::optional<bool> spec_robust(const Spec& spec);
+
+/// No leaks through shared edges and vertices by construction: a watertight
+/// kernel (wt, wt64) or exact predicates.
+bool spec_watertight(const Spec& spec);
 
 /// The `kernel=` parameter shared by every in-house structure.
 ParamInfo kernel_param();

@@ -8,20 +8,12 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "core/params.h"
 
 namespace raybench {
 
 struct GeneratorError : std::runtime_error {
     using std::runtime_error::runtime_error;
-};
-
-/// One `--set key=value` a generator accepts: a real number with a default
-/// and an allowed range.
-struct GeneratorParam {
-    std::string key;
-    double default_value;
-    double min, max;
-    std::string help;
 };
 
 /// What a generator is called with: the target triangle count, the seed and
@@ -36,11 +28,14 @@ struct GeneratorInfo {
     std::string name;
     std::string help;
     bool closed;  ///< produces a closed, consistently oriented 2-manifold
-    std::vector<GeneratorParam> params;
+    std::vector<ParamInfo> params;  ///< every one a real number in a range
     std::function<Mesh(const GeneratorRequest&)> make;
 };
 
 const std::vector<GeneratorInfo>& generator_registry();
+
+/// The generator called `name`; throws GeneratorError naming the known ones.
+const GeneratorInfo& generator_info(const std::string& name);
 
 /// Checks the name, `tris` (> 0), the keys and values of `set` and runs the
 /// generator; throws GeneratorError saying what is wrong. Deterministic: the

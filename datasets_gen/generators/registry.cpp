@@ -2,9 +2,9 @@
 // checking, scale and offset, degenerate triangles, and the one rounding to
 // float.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "generators/generator.h"
 #include "generators/shape.h"
@@ -25,12 +25,6 @@ const std::vector<GeneratorParam>& common_params() {
          "fraction of --tris made of extra zero-area triangles (repeated or collinear vertices)"},
     };
     return params;
-}
-
-std::string number(double x) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", x);
-    return text;
 }
 
 /// Zero-area triangle `j` over the shape's (already transformed) vertices:
@@ -85,28 +79,11 @@ Mesh make_with_common(const ShapeGenerator& generator, const GeneratorRequest& r
 }
 
 GeneratorInfo with_common(ShapeGenerator generator) {
-    std::vector<GeneratorParam> params = generator.params;
-    params.insert(params.end(), common_params().begin(), common_params().end());
+    std::vector<ParamInfo> params;
+    for (const std::vector<GeneratorParam>* list : {&std::as_const(generator.params), &common_params()})
+        for (const GeneratorParam& p : *list) params.push_back(real_param(p.key, p.default_value, p.min, p.max, p.help));
     return {generator.name, generator.help, generator.closed, std::move(params),
             [generator](const GeneratorRequest& request) { return make_with_common(generator, request); }};
-}
-
-template <class Item>
-std::string joined_names(const std::vector<Item>& items, std::string Item::*name) {
-    std::string text;
-    for (const Item& item : items) text += (text.empty() ? "" : ", ") + item.*name;
-    return text;
-}
-
-double parse_value(const std::string& generator, const GeneratorParam& param, const std::string& text) {
-    double value = 0;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    const std::string where = "generator '" + generator + "': parameter " + param.key + "=" + text;
-    if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-        throw GeneratorError(where + " is not a number");
-    if (!(value >= param.min && value <= param.max))
-        throw GeneratorError(where + " is out of range [" + number(param.min) + ", " + number(param.max) + "]");
-    return value;
 }
 
 }  // namespace
@@ -129,29 +106,27 @@ const std::vector<GeneratorInfo>& generator_registry() {
     return registry;
 }
 
+const GeneratorInfo& generator_info(const std::string& name) {
+    std::vector<std::string> known;
+    for (const GeneratorInfo& g : generator_registry()) {
+        if (g.name == name) return g;
+        known.push_back(g.name);
+    }
+    throw GeneratorError(unknown_name("generator", name, known));
+}
+
 Mesh generate(const std::string& name, std::size_t tris, std::uint64_t seed,
               const std::map<std::string, std::string>& set) {
-    const auto& registry = generator_registry();
-    const auto info = std::find_if(registry.begin(), registry.end(), [&](const auto& g) { return g.name == name; });
-    if (info == registry.end())
-        throw GeneratorError("unknown generator '" + name + "' (known: " +
-                             joined_names(registry, &GeneratorInfo::name) + ")");
+    const GeneratorInfo& info = generator_info(name);
     if (tris == 0) throw GeneratorError("generator '" + name + "': --tris must be at least 1");
     if (tris > max_tris)
         throw GeneratorError("generator '" + name + "': --tris " + std::to_string(tris) + " is more than " +
                              std::to_string(max_tris));
-
     GeneratorRequest request{tris, seed, {}};
-    for (const GeneratorParam& p : info->params) request.params[p.key] = p.default_value;
-    for (const auto& [key, text] : set) {
-        const auto param = std::find_if(info->params.begin(), info->params.end(),
-                                        [&](const GeneratorParam& p) { return p.key == key; });
-        if (param == info->params.end())
-            throw GeneratorError("generator '" + name + "': unknown parameter '" + key + "' (valid: " +
-                                 joined_names(info->params, &GeneratorParam::key) + ")");
-        request.params[key] = parse_value(name, *param, text);
-    }
-    return info->make(request);
+    for (const auto& [key, value] :
+         resolve_params<GeneratorError>("generator '" + name + "'", info.params, ParamValues(set.begin(), set.end())))
+        request.params[key] = std::stod(value);  // checked: a finite number in range
+    return info.make(request);
 }
 
 }  // namespace raybench

@@ -18,6 +18,15 @@ struct Shape {
     std::vector<TriangleIndices> triangles;
 };
 
+/// A shape's own `--set key=value`: a real number with a default and a range
+/// (the registry turns it into the ParamInfo every schema uses).
+struct GeneratorParam {
+    std::string key;
+    double default_value;
+    double min, max;
+    std::string help;
+};
+
 struct ShapeGenerator {
     std::string name;
     std::string help;

@@ -8,20 +8,13 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "core/params.h"
 #include "core/ray.h"
 
 namespace raybench {
 
 struct RayKindError : std::runtime_error {
     using std::runtime_error::runtime_error;
-};
-
-/// One `--set key=value` a ray kind accepts: a value from a fixed list.
-struct RayKindParam {
-    std::string key;
-    std::string default_value;
-    std::string help;
-    std::vector<std::string> values;
 };
 
 /// Every parameter of a kind, its default filled in where it was not given.
@@ -31,10 +24,13 @@ struct RayKindInfo {
     std::string name;
     std::string help;
     std::function<std::vector<Ray>(const Mesh&, std::size_t count, std::uint64_t seed, const RayKindParams&)> make;
-    std::vector<RayKindParam> params = {};
+    std::vector<ParamInfo> params = {};  ///< every one a word from a fixed list
 };
 
 const std::vector<RayKindInfo>& ray_kind_registry();
+
+/// The ray kind called `name`; throws RayKindError naming the known ones.
+const RayKindInfo& ray_kind_info(const std::string& name);
 
 /// Throws RayKindError for an unknown kind (listing the known ones), a zero
 /// count, a mesh the kind cannot serve (an empty mesh), an unknown key in

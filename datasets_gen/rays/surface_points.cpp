@@ -74,11 +74,11 @@ Vec3f spawn_origin(const SurfacePoint& s, const Vec3d& dir, SpawnOffset offset) 
     return o;
 }
 
-RayKindParam primary_param() {
+ParamInfo primary_param() {
     return {"primary", "camera", "the primary rays whose first hits the rays start from", {"camera", "random"}};
 }
 
-RayKindParam offset_param() {
+ParamInfo offset_param() {
     return {"offset", "robust",
             "how origins leave the surface: robust = pbrt-v4's OffsetRayOrigin (the hit point's error bound "
             "along the normal), none = exactly the hit point (shows self-intersection)",

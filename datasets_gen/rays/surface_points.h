@@ -43,7 +43,7 @@ SpawnOffset spawn_offset(const RayKindParams& params);
 Vec3f spawn_origin(const SurfacePoint& s, const Vec3d& dir, SpawnOffset offset);
 
 /// The parameters the secondary kinds share.
-RayKindParam primary_param();
-RayKindParam offset_param();
+ParamInfo primary_param();
+ParamInfo offset_param();
 
 }  // namespace raybench

@@ -18,6 +18,8 @@
 #include <tuple>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "accuracy.h"
 #include "atomic_file.h"
 #include "bench/json_text.h"
@@ -265,6 +267,45 @@ std::vector<BenchCase> select_cases(const Sweep& sweep, const std::string& filte
     return out;
 }
 
+namespace {
+
+nlohmann::ordered_json optional_json(const std::optional<bool>& v) {
+    return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+}
+
+/// What the results' readers cannot look up themselves: each structure's
+/// family and traits from the registry, and each scene's needs.
+nlohmann::ordered_json raybench_block(const Sweep& sweep, const std::vector<BenchCase>& cases) {
+    nlohmann::ordered_json block, families = nlohmann::ordered_json::array(), accels, scenes;
+    for (const AcceleratorInfo& info : accelerator_registry()) families.push_back(info.name);
+    for (const BenchCase& c : cases) {
+        if (accels.contains(c.accel)) continue;
+        const Spec spec = parse_spec(c.accel);
+        const AcceleratorTraits& traits = info_of(spec).traits;
+        const std::optional<KernelKind> kernel = spec_kernel(spec);
+        accels[c.accel] = {{"canonical", spec.canonical()},
+                           {"family", spec.name()},
+                           {"in_house", traits.in_house},
+                           {"watertight", spec_watertight(spec)},
+                           {"kernel", kernel ? nlohmann::ordered_json(std::string(kernel_name(*kernel)))
+                                             : nlohmann::ordered_json(nullptr)},
+                           {"robust", optional_json(spec_robust(spec))}};
+    }
+    for (const SceneSpec& scene : sweep.scenes) {
+        nlohmann::ordered_json needs = nlohmann::ordered_json::object();
+        if (scene.needs.query) needs["query"] = query_name(*scene.needs.query);
+        if (scene.needs.max_error) needs["max_error"] = *scene.needs.max_error;
+        if (scene.needs.rays) needs["rays"] = *scene.needs.rays;
+        scenes[scene.name] = {{"needs", needs}};
+    }
+    block["families"] = families;
+    block["accelerators"] = accels;
+    block["scenes"] = scenes;
+    return block;
+}
+
+}  // namespace
+
 int run_bench(const BenchOptions& o) {
     Sweep sweep = load_sweep(o.config);
     if (o.threads) sweep.threads = {*o.threads};
@@ -277,8 +318,6 @@ int run_bench(const BenchOptions& o) {
     benchmark::AddCustomContext("sweep_sha256", sweep.sha256);
     benchmark::AddCustomContext("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count));
     benchmark::AddCustomContext("raybench_reference", reference_spec);
-    for (const SceneSpec& scene : sweep.scenes)
-        if (!scene.needs.empty()) benchmark::AddCustomContext("needs:" + scene.name, scene.needs.text());
 
     // Google Benchmark writes its JSON to a temporary file beside the target;
     // only a finished run renames it into place.
@@ -295,6 +334,7 @@ int run_bench(const BenchOptions& o) {
     int argc = int(argv.size());
     benchmark::Initialize(&argc, argv.data());
 
+    const nlohmann::ordered_json block = raybench_block(sweep, cases);
     BenchRunner runner(sweep, std::move(cases), cache);
     runner.register_all();
     benchmark::RunSpecifiedBenchmarks();
@@ -311,8 +351,10 @@ int run_bench(const BenchOptions& o) {
         text << in.rdbuf();
         in.close();
         std::remove(temp.c_str());
+        nlohmann::ordered_json results = nlohmann::ordered_json::parse(non_finite_to_null(text.str()));
+        results["raybench"] = block;
         AtomicFile file(o.out);
-        file.stream() << non_finite_to_null(text.str());
+        file.stream() << results.dump(2) << "\n";
         file.commit();
     }
     return runner.failed() ? 1 : 0;

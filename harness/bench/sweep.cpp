@@ -92,34 +92,27 @@ private:
     std::string path_;
 };
 
-std::string query_name(Query q) { return q == Query::closest ? "closest" : "any"; }
+/// A scene's generator and `set`, or its ray kind and `ray_set`, checked by
+/// the registry's own validator; the error points at the offending key.
+template <class Info>
+void check_params(const Reporter& r, const toml::table& t, const char* what, const char* name_key,
+                  const char* set_key, const Info& info, const std::map<std::string, std::string>& set) {
+    const std::optional<ParamProblem> problem = raybench::check_params(
+        std::string(what) + " '" + info.name + "'", info.params, ParamValues(set.begin(), set.end()));
+    if (!problem) return;
+    const toml::table* table = t.get_as<toml::table>(set_key);
+    const toml::node* node = table ? table->get(problem->key) : nullptr;
+    r.fail(node ? node->source() : r.where(t, name_key), problem->message);
+}
 
-void check_generator(const Reporter& r, const toml::table& t, const SceneSpec& s) {
-    const GeneratorInfo* info = nullptr;
-    std::string known;
-    for (const GeneratorInfo& g : generator_registry()) {
-        if (g.name == s.generator) info = &g;
-        known += (known.empty() ? "" : ", ") + g.name;
-    }
-    if (!info) r.fail(r.where(t, "generator"), "unknown generator '" + s.generator + "', expected one of " + known);
-    const toml::table* set = t.get_as<toml::table>("set");
-    for (const auto& [key, value] : s.set) {
-        const GeneratorParam* param = nullptr;
-        std::string keys;
-        for (const GeneratorParam& p : info->params) {
-            if (p.key == key) param = &p;
-            keys += (keys.empty() ? "" : ", ") + p.key;
-        }
-        const toml::node* node = set->get(key);
-        if (!param)
-            r.fail(node->source(), "unknown parameter '" + key + "' for generator '" + s.generator +
-                                       "', expected one of " + keys);
-        const double x = std::stod(value);
-        if (!(x >= param->min && x <= param->max)) {
-            std::ostringstream range;
-            range << "[" << param->min << ", " << param->max << "]";
-            r.fail(node->source(), "'" + key + "' = " + value + " is outside " + range.str());
-        }
+/// The registry entry `name` names, or a failure at `key` naming the known ones.
+template <class Info, class Lookup>
+const Info& find_in_registry(const Reporter& r, const toml::table& t, const char* key, const std::string& name,
+                             Lookup lookup) {
+    try {
+        return lookup(name);
+    } catch (const std::exception& e) {
+        r.fail(r.where(t, key), e.what());
     }
 }
 
@@ -167,38 +160,21 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
                 s.set[std::string(key.str())] = text.str();
             }
         }
-        check_generator(r, t, s);
+        const GeneratorInfo& generator =
+            find_in_registry<GeneratorInfo>(r, t, "generator", s.generator, generator_info);
+        check_params(r, t, "generator", "generator", "set", generator, s.set);
     }
     s.rays = r.get<std::string>(t, "rays", "a string", s.rays);
-    const RayKindInfo* kind = nullptr;
-    std::string kinds;
-    for (const RayKindInfo& k : ray_kind_registry()) {
-        if (k.name == s.rays) kind = &k;
-        kinds += (kinds.empty() ? "" : ", ") + k.name;
-    }
-    if (!kind) r.fail(r.where(t, "rays"), "unknown ray kind '" + s.rays + "', expected one of " + kinds);
+    const RayKindInfo& kind = find_in_registry<RayKindInfo>(r, t, "rays", s.rays, ray_kind_info);
     if (const toml::node* node = t.get("ray_set")) {
         const toml::table* table = node->as_table();
         if (!table) r.fail(node->source(), "'ray_set' must be a table, e.g. { aim = \"features\" }");
         for (auto&& [key, value] : *table) {
-            const std::string k(key.str());
-            const RayKindParam* param = nullptr;
-            std::string keys;
-            for (const RayKindParam& p : kind->params) {
-                if (p.key == k) param = &p;
-                keys += (keys.empty() ? "" : ", ") + p.key;
-            }
-            if (!param)
-                r.fail(key.source(), "unknown parameter '" + k + "' for ray kind '" + s.rays + "', expected " +
-                                         (keys.empty() ? "none" : "one of " + keys));
             const auto v = value.value<std::string>();
-            if (!v || std::find(param->values.begin(), param->values.end(), *v) == param->values.end()) {
-                std::string allowed;
-                for (const std::string& a : param->values) allowed += (allowed.empty() ? "" : ", ") + a;
-                r.fail(value.source(), "'" + k + "' in 'ray_set' must be one of " + allowed);
-            }
-            s.ray_set[k] = *v;
+            if (!v) r.fail(value.source(), std::string(1, '\'').append(key.str()).append("' in 'ray_set' must be a string"));
+            s.ray_set[std::string(key.str())] = *v;
         }
+        check_params(r, t, "ray kind", "rays", "ray_set", kind, s.ray_set);
     }
     const std::int64_t count = r.get<std::int64_t>(t, "ray_count", "a positive integer", std::int64_t(s.ray_count));
     if (count <= 0) r.fail(r.where(t, "ray_count"), "'ray_count' must be positive");
@@ -247,24 +223,10 @@ const SweepKeys& sweep_keys() {
     return keys;
 }
 
-std::string SceneNeeds::text() const {
-    std::ostringstream out;
-    out.precision(6);
-    const char* sep = "";
-    if (query) out << sep << "query=" << query_name(*query), sep = ",";
-    if (max_error) out << sep << "max_error=" << *max_error, sep = ",";
-    if (rays) out << sep << "rays=" << *rays;
-    return out.str();
-}
-
 bool SceneNeeds::admits(const std::string& accel, Query q) const {
     if (query && *query != q) return false;
-    if (!max_error || *max_error > 0) return true;
-    const Spec spec = parse_spec(accel);
-    if (spec.name() == "cgal") return true;
-    if (spec.name() == "embree") return false;
-    const KernelKind k = spec.kernel();
-    return k == KernelKind::wt || k == KernelKind::wt64;
+    // No error at all: only what cannot leak by construction.
+    return !max_error || *max_error > 0 || spec_watertight(parse_spec(accel));
 }
 
 std::string BenchCase::name() const {

@@ -28,8 +28,6 @@ struct SceneNeeds {
     std::optional<double> rays;       ///< rays traced per build
 
     bool empty() const { return !query && !max_error && !rays; }
-    /// `query=any,max_error=0.0001,rays=1e+08`, for the results' context.
-    std::string text() const;
     /// Whether a configuration can meet these needs before it is measured:
     /// the query matches, and an exact requirement (max_error = 0) admits
     /// only what guarantees watertightness — the in-house structures with

@@ -11,31 +11,28 @@
 namespace raybench::cli {
 namespace {
 
+/// One parameter's line, the same for structures, generators and ray kinds.
+void print_param(const ParamInfo& p) {
+    std::cout << "      " << p.key << "=" << describe_values(p, "|") << "  (default " << p.default_value << ")  "
+              << p.help << "\n";
+}
+
 void print_list() {
     std::cout.precision(12);
     std::cout << "Accelerators (SPEC = name[:key=value,...]):\n";
     for (const AcceleratorInfo& a : accelerator_registry()) {
         std::cout << "  " << a.name << "  - " << a.help << "\n";
-        for (const ParamInfo& p : a.params)
-            std::cout << "      " << p.key << "=" << describe_values(p, "|") << "  (default " << p.default_value << ")  "
-                      << p.help << "\n";
+        for (const ParamInfo& p : a.params) print_param(p);
     }
     std::cout << "\nGenerators (raybench gen NAME --set key=value):\n";
     for (const GeneratorInfo& g : generator_registry()) {
         std::cout << "  " << g.name << (g.closed ? "  [closed]" : "  [open]") << "  - " << g.help << "\n";
-        for (const GeneratorParam& p : g.params)
-            std::cout << "      " << p.key << " in [" << p.min << ", " << p.max << "]  (default " << p.default_value
-                      << ")  " << p.help << "\n";
+        for (const ParamInfo& p : g.params) print_param(p);
     }
     std::cout << "\nRay kinds (raybench rays KIND --set key=value):\n";
     for (const RayKindInfo& k : ray_kind_registry()) {
         std::cout << "  " << k.name << "  - " << k.help << "\n";
-        for (const RayKindParam& p : k.params) {
-            std::string values;
-            for (const std::string& v : p.values) values += (values.empty() ? "" : "|") + v;
-            std::cout << "      " << p.key << "=" << values << "  (default " << p.default_value << ")  " << p.help
-                      << "\n";
-        }
+        for (const ParamInfo& p : k.params) print_param(p);
     }
 }
 

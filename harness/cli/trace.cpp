@@ -25,7 +25,7 @@ void write_stats(const Accelerator& accel, const TraceResult& r, std::size_t ray
     const BuildStats& s = accel.stats();
     nlohmann::ordered_json j;
     j["spec"] = accel.spec();
-    j["query"] = r.query == Query::closest ? "closest" : "any";
+    j["query"] = query_name(r.query);
     j["threads"] = threads;
     j["rays"] = rays;
     j["build_seconds"] = s.build_seconds;

@@ -8,7 +8,6 @@
 
 #include "accelerator.h"
 #include "accuracy.h"
-#include "external/embree_accel.h"
 #include "trace.h"
 
 namespace raybench {
@@ -78,16 +77,6 @@ Reference reference_for(const StabilityCase& c, Tracer& tracer) {
     return ref;
 }
 
-/// The in-house triangle kernel a spec names; none for Embree and CGAL, whose
-/// `kernel=` (if any) is not raybench's.
-std::optional<KernelKind> in_house_kernel(const Spec& spec) {
-    for (const AcceleratorInfo& info : accelerator_registry())
-        if (info.name == spec.name())
-            for (const ParamInfo& p : info.params)
-                if (p.key == "kernel" && p.words == kernel_param().words) return spec.kernel();
-    return std::nullopt;
-}
-
 /// |t - reference| in float ulps of the reference t.
 double t_error_ulps(float t, float reference) {
     const float ulp = std::nextafter(std::abs(reference), INFINITY) - std::abs(reference);
@@ -153,8 +142,10 @@ CaseReport run_case(const CaseInfo& info, const std::vector<std::string>& config
             const auto accel = make_accelerator(configuration, c.mesh);
             o.degenerate_triangles = accel->stats().degenerate_triangles;
             const std::vector<Hit> got = closest_hits(*accel, c.rays, tracer, &o.trace_seconds);
-            const std::optional<KernelKind> kernel = in_house_kernel(spec);
-            score(o, c, ref, got, kernel && spec.name() != "brute" ? &brute(*kernel) : nullptr);
+            // A traversal's own errors show against brute force with its kernel.
+            const std::optional<KernelKind> kernel = spec_kernel(spec);
+            const bool has_traversal = spec_robust(spec).has_value();
+            score(o, c, ref, got, kernel && has_traversal ? &brute(*kernel) : nullptr);
         } catch (const std::exception& e) {
             o.error = e.what();
         }
@@ -167,23 +158,8 @@ CaseReport run_case(const CaseInfo& info, const std::vector<std::string>& config
 
 std::vector<std::string> default_stability_configurations() {
     std::vector<std::string> out;
-    for (const char* structure : {"brute", "grid:res=auto", "kdtree:split=sah", "bvh:split=sah-binned,robust=1",
-                                  "bvh:split=sah-binned,robust=0"})
-        for (const char* kernel : {"mt", "wt", "mt64"}) {
-            const std::string s = structure;
-            out.push_back(s + (s.find(':') == std::string::npos ? ":" : ",") + "kernel=" + kernel);
-        }
-    // Embree's kernels differ by instruction set (its t at an interval's end,
-    // its leaks), so it runs on each one this CPU has: native (the widest),
-    // then every narrower one by name.
-    std::vector<std::string> isas = embree_supported_isas();
-    if (!isas.empty()) isas.pop_back();
-    isas.insert(isas.begin(), "native");
-    for (const std::string& isa : isas)
-        for (const char* robust : {"0", "1"})
-            out.push_back(std::string("embree:quality=medium,robust=") + robust +
-                          (isa == "native" ? "" : ",isa=" + isa));
-    out.push_back("cgal");
+    for (const AcceleratorInfo& info : accelerator_registry())
+        for (std::string& c : info.traits.stability_configurations()) out.push_back(std::move(c));
     return out;
 }
 

@@ -1,16 +1,20 @@
-"""`raybench bench` and `raybench merge` through the real CLI: Google
-Benchmark's JSON schema, accuracy counters, shards, merge refusals, and
-Google Benchmark's own tools/compare.py reading raybench's results."""
+"""`raybench bench` and `python3 -m reports merge` through the real CLI:
+Google Benchmark's JSON schema, accuracy counters, shards, merge refusals,
+and Google Benchmark's own tools/compare.py reading raybench's results."""
 
 import json
 import re
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
+from test_reports import reports_cli
+
 REPO = Path(__file__).resolve().parents[2]
+COMPARE = Path("/usr/share/benchmark/compare.py")
 
 SWEEP = """
 [run]
@@ -111,19 +115,43 @@ def test_accuracy_counters_against_the_reference(results):
     assert wt and all(b["misses"] == 0 and b["false_hits"] == 0 for b in wt)
 
 
+def strict_json(path):
+    """The file as JSON, refusing the bare NaN and Infinity strict JSON lacks."""
+    def refuse(word):
+        raise AssertionError(f"{path}: bare {word}")
+    return json.loads(Path(path).read_text(), parse_constant=refuse)
+
+
 def test_shards_merge_to_the_unsharded_benchmark_set(cli, tmp_path, results):
     a = run_bench(cli, tmp_path, SWEEP, "--shard", "1/3", name="a.json")
     b = run_bench(cli, tmp_path, SWEEP, "--shard", "2/3", name="b.json")
     c = run_bench(cli, tmp_path, SWEEP, "--shard", "3/3", name="c.json")
     names = [{x["run_name"] for x in r["benchmarks"]} for r in (a, b, c)]
     assert not (names[0] & names[1]) and not (names[1] & names[2]) and not (names[0] & names[2])
-    cli("merge", tmp_path / "a.json", tmp_path / "b.json", tmp_path / "c.json", "--out", tmp_path / "all.json")
-    merged = json.loads((tmp_path / "all.json").read_text())
+    # The real entry point, as scripts/sweep runs it: from the repository root.
+    r = subprocess.run([sys.executable, "-m", "reports", "merge", tmp_path / "a.json", tmp_path / "b.json",
+                        tmp_path / "c.json", "--out", tmp_path / "all.json"], cwd=REPO, capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    merged = strict_json(tmp_path / "all.json")
     key = lambda r: sorted((x["name"], x["run_type"], x.get("aggregate_name", "")) for x in r["benchmarks"])
     assert key(merged) == key(results)
+    assert merged["context"]["shard"] == "merged from 3 files"
+    assert {k: v for k, v in merged["context"].items() if k != "shard"} == \
+        {k: v for k, v in a["context"].items() if k != "shard"}
+    # Each shard describes its own structures; together they describe the run's.
+    if "raybench" in results:
+        assert merged["raybench"] == results["raybench"]
+    # Still Google Benchmark's format: its compare.py reads the merged file.
+    r = google_compare(tmp_path / "all.json", tmp_path / "a.json")
+    assert r.returncode == 0, r.stderr
 
 
-def test_merge_refuses_mixed_machines_and_duplicates(cli, tmp_path, results):
+def merge(*args):
+    return reports_cli("merge", *map(str, args), ok=False)
+
+
+def test_merge_refuses_mixed_machines_and_duplicates(tmp_path, results):
     a = tmp_path / "a.json"
     a.write_text(json.dumps(results))
     other = json.loads(json.dumps(results))
@@ -131,10 +159,77 @@ def test_merge_refuses_mixed_machines_and_duplicates(cli, tmp_path, results):
     b = tmp_path / "b.json"
     b.write_text(json.dumps(other))
     out = tmp_path / "all.json"
-    r = cli("merge", a, b, "--out", out, ok=False)
+    r = merge(a, b, "--out", out)
     assert r.returncode == 1 and "another machine" in r.stderr and not out.exists()
-    r = cli("merge", a, a, "--out", out, ok=False)
+    r = merge(a, a, "--out", out)
     assert r.returncode == 1 and "already in an earlier file" in r.stderr and not out.exists()
+
+
+def halves(results, tmp_path):
+    """The results split in two shard files by benchmark (a and b)."""
+    names = sorted({e["run_name"] for e in results["benchmarks"]})
+    paths = []
+    for part, half in (("a", names[::2]), ("b", names[1::2])):
+        data = json.loads(json.dumps(results))
+        data["benchmarks"] = [e for e in data["benchmarks"] if e["run_name"] in half]
+        paths.append(tmp_path / f"{part}.json")
+        paths[-1].write_text(json.dumps(data))
+    return paths
+
+
+def test_merge_refuses_other_sweeps_and_unreadable_files_and_keeps_the_old_output(tmp_path, results):
+    a, b = halves(results, tmp_path)
+    out = tmp_path / "all.json"
+    out.write_text("the previous merge")
+    other = json.loads(b.read_text())
+    other["context"]["sweep_sha256"] = "0" * 64
+    c = tmp_path / "c.json"
+    c.write_text(json.dumps(other))
+    r = merge(a, c, "--out", out)
+    assert r.returncode == 1 and "c.json: from another sweep file than" in r.stderr
+    garbage = tmp_path / "g.json"
+    garbage.write_text("{not json")
+    r = merge(a, garbage, "--out", out)
+    assert r.returncode == 1 and "g.json: not JSON" in r.stderr
+    garbage.write_text(json.dumps({"benchmarks": []}))
+    r = merge(a, garbage, "--out", out)
+    assert r.returncode == 1 and "g.json: not a Google Benchmark result file" in r.stderr
+    r = merge(a, tmp_path / "nosuch.json", "--out", out)
+    assert r.returncode == 1 and "nosuch.json: cannot read" in r.stderr
+    assert out.read_text() == "the previous merge"  # every refusal left it alone
+    assert [f.name for f in tmp_path.iterdir() if ".tmp" in f.name] == []
+    # A bad flag is argparse's usage error.
+    assert merge(a, b).returncode == 2 and "--out" in merge(a, b).stderr
+
+
+def test_merge_joins_the_raybench_blocks_and_writes_strict_json(tmp_path, results):
+    a, b = halves(results, tmp_path)
+    block = {"families": ["brute", "grid", "kdtree", "bvh", "embree", "cgal"],
+             "accelerators": {}, "scenes": {"ball": {"needs": {"query": "closest"}}}}
+    for path, spec in ((a, "bvh:split=sah-binned"), (b, "brute:kernel=wt")):
+        data = json.loads(path.read_text())
+        data["raybench"] = json.loads(json.dumps(block))
+        data["raybench"]["accelerators"][spec] = {"canonical": spec, "family": spec.split(":")[0],
+                                                  "in_house": True, "watertight": False, "kernel": "mt",
+                                                  "robust": True}
+        data["benchmarks"][0]["max_rel_t_error"] = float("nan")  # as Google Benchmark's aggregates may have
+        path.write_text(json.dumps(data))
+    out = tmp_path / "all.json"
+    assert merge(a, b, "--out", out).returncode == 0
+    merged = strict_json(out)
+    assert sorted(merged["raybench"]["accelerators"]) == ["brute:kernel=wt", "bvh:split=sah-binned"]
+    assert merged["raybench"]["scenes"] == block["scenes"]
+    assert merged["benchmarks"][0]["max_rel_t_error"] is None
+    # Blocks that disagree come from different raybench builds.
+    data = json.loads(b.read_text())
+    data["raybench"]["families"].append("octree")
+    b.write_text(json.dumps(data))
+    r = merge(a, b, "--out", tmp_path / "x.json")
+    assert r.returncode == 1 and "families differ" in r.stderr and not (tmp_path / "x.json").exists()
+    del data["raybench"]
+    b.write_text(json.dumps(data))
+    r = merge(a, b, "--out", tmp_path / "x.json")
+    assert r.returncode == 1 and "another raybench" in r.stderr
 
 
 def test_bad_sweeps_fail_before_running(cli, tmp_path):
@@ -143,7 +238,7 @@ def test_bad_sweeps_fail_before_running(cli, tmp_path):
     out = tmp_path / "r.json"
     r = cli("bench", "--config", sweep, "--out", out, "--cache", tmp_path / "cache", ok=False)
     assert r.returncode == 1
-    assert "bad.toml:3:" in r.stderr and "unknown value 'foo' for 'split'" in r.stderr
+    assert "bad.toml:3:" in r.stderr and "bad value 'foo' for 'split'" in r.stderr
     assert r.stdout == "" and not out.exists()
 
 
@@ -192,15 +287,18 @@ def test_accuracy_counters_see_the_leaks_of_a_kernel_that_is_not_watertight(cli,
     assert rows["bvh:split=sah-binned,bins=16,leaf=4,kernel=mt,robust=1,width=2"]["misses"] > 0
 
 
-def test_google_benchmark_compare_reads_two_result_files(results, tmp_path):
-    compare = Path("/usr/share/benchmark/compare.py")
-    if not compare.is_file():
-        pytest.fail(f"{compare} missing: Debian's libbenchmark-tools provides it (scripts/setup installs it)",
+def google_compare(a, b):
+    if not COMPARE.is_file():
+        pytest.fail(f"{COMPARE} missing: Debian's libbenchmark-tools provides it (scripts/setup installs it)",
                     pytrace=False)
+    return subprocess.run(["python3", str(COMPARE), "benchmarks", str(a), str(b)], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_google_benchmark_compare_reads_two_result_files(results, tmp_path):
     a, b = tmp_path / "a.json", tmp_path / "b.json"
     a.write_text(json.dumps(results))
     b.write_text(json.dumps(results))
-    r = subprocess.run(["python3", str(compare), "benchmarks", str(a), str(b)], capture_output=True, text=True,
-                       timeout=120)
+    r = google_compare(a, b)
     assert r.returncode == 0, r.stderr
     assert "ball/400/random/bvh:split=sah-binned/closest/1" in r.stdout

@@ -107,7 +107,18 @@ def test_every_context_key_is_documented(results):
     is_documented = documented(first_column("### Context"))
     undocumented = sorted(k for k in results["context"] if not is_documented(k))
     assert undocumented == [], f"context keys written by raybench bench, not listed in {DESIGN}"
-    assert "needs:ball" in results["context"]
+
+
+def test_the_raybench_block_is_the_documented_one(results):
+    """The results' `raybench` object: its keys, and each accelerator's."""
+    block = results["raybench"]
+    assert sorted(block) == sorted(first_column("#### `raybench` block: top level"))
+    traits = first_column("#### `raybench` block: an accelerator")
+    assert block["accelerators"], "the sweep names accelerators"
+    for spec, entry in block["accelerators"].items():
+        assert sorted(entry) == sorted(traits), spec
+    assert block["scenes"]["ball"]["needs"], "the sweep's scene declares needs"
+    assert sorted(block["scenes"]["ball"]) == sorted(first_column("#### `raybench` block: a scene"))
 
 
 def test_trace_stats_keys_are_the_documented_ones_in_order(cli, tmp_path):

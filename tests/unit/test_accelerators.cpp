@@ -22,9 +22,8 @@ std::vector<std::string> registered_names() {
     return names;
 }
 
-/// Structures that cannot order equal-t hits by primitive index (documented
-/// limitations of the external engines).
-bool breaks_ties_by_index(const std::string& name) { return name != "embree" && name != "cgal"; }
+/// The external engines cannot order equal-t hits by primitive index.
+bool breaks_ties_by_index(const std::string& name) { return info_of(parse_spec(name)).traits.in_house; }
 
 /// Embree's fast (non-robust) triangle test, the registry's default, rejects
 /// a hit at exactly tnear on every ISA: the one exception. How its robust

@@ -359,7 +359,7 @@ TEST(Catalogue, BadParametersNameTheProblem) {
              {"coplanar", "copies", "100"}, {"plane", "jitter", "0.5"}, {"teapot-stadium", "room", "x"}}) {
         const std::string message = error_of<GeneratorError>([&] { generate(name, 100, 1, {{key, value}}); });
         EXPECT_NE(message.find(name), std::string::npos) << message;
-        EXPECT_NE(message.find(key + "=" + value), std::string::npos) << message;
+        EXPECT_NE(message.find("bad value '" + value + "' for '" + key + "'"), std::string::npos) << message;
     }
     const std::string unknown = error_of<GeneratorError>([] { generate("menger", 100, 1, {{"level", "2"}}); });
     EXPECT_NE(unknown.find("level"), std::string::npos) << unknown;

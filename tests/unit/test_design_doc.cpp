@@ -224,7 +224,7 @@ TEST(DesignDoc, EveryGeneratorAndItsParametersAreDocumented) {
     std::set<std::pair<std::string, std::string>> used;
     for (const GeneratorInfo& g : generator_registry()) {
         generators_code.insert(g.name);
-        for (const GeneratorParam& p : g.params) {
+        for (const ParamInfo& p : g.params) {
             auto it = documented.find({p.key, g.name});
             if (it == documented.end()) it = documented.find({p.key, "*"});
             if (it == documented.end()) {
@@ -232,7 +232,7 @@ TEST(DesignDoc, EveryGeneratorAndItsParametersAreDocumented) {
                 continue;
             }
             used.insert(it->first);
-            EXPECT_DOUBLE_EQ(std::strtod(it->second[3].c_str(), nullptr), p.default_value) << g.name << " " << p.key;
+            EXPECT_DOUBLE_EQ(std::strtod(it->second[3].c_str(), nullptr), std::strtod(p.default_value.c_str(), nullptr)) << g.name << " " << p.key;
         }
     }
     expect_same(generators_code, generators_doc, "generators");
@@ -249,12 +249,12 @@ TEST(DesignDoc, EveryRayKindAndItsParametersAreDocumented) {
     std::set<std::pair<std::string, std::string>> code;
     for (const RayKindInfo& k : ray_kind_registry()) {
         kinds_code.insert(k.name);
-        for (const RayKindParam& p : k.params) {
+        for (const ParamInfo& p : k.params) {
             code.insert({p.key, k.name});
             const auto it = documented.find({p.key, k.name});
             if (it == documented.end()) continue;  // reported below
             EXPECT_EQ(backticked(it->second[3]), std::vector<std::string>{p.default_value}) << k.name << " " << p.key;
-            EXPECT_EQ(as_set(backticked(it->second[2])), as_set(p.values)) << k.name << " " << p.key;
+            EXPECT_EQ(as_set(backticked(it->second[2])), as_set(p.words)) << k.name << " " << p.key;
         }
     }
     expect_same(kinds_code, kinds_doc, "ray kinds");

@@ -221,7 +221,9 @@ TEST(Generators, RejectBadRequestsNamingTheProblem) {
              {"scale", "abc"}, {"scale", "1.5x"}, {"offset", ""}, {"bumps", "nan"}, {"radius", "inf"},
              {"scale", "-1"}, {"scale", "0"}, {"offset", "2e7"}, {"degenerate", "1.01"}, {"bumps", "0.9"}}) {
         const std::string message = error_of<GeneratorError>([&] { generate("sphere", 100, 1, {{k, v}}); });
-        EXPECT_NE(message.find(k + "=" + v), std::string::npos) << message;
+        // The one wording of every parameter schema (accels/core/params.h).
+        EXPECT_NE(message.find("generator 'sphere': bad value '" + v + "' for '" + k + "'"), std::string::npos)
+            << message;
     }
 }
 

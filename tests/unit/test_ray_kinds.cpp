@@ -335,7 +335,7 @@ TEST(RayKindParams, DefaultsAreWhatTheOldOverloadUses) {
     const Mesh mesh = generate("sphere", 500, 1, {{"bumps", "0.1"}});
     for (const RayKindInfo& kind : ray_kind_registry()) {
         Params defaults;
-        for (const RayKindParam& p : kind.params) defaults[p.key] = p.default_value;
+        for (const ParamInfo& p : kind.params) defaults[p.key] = p.default_value;
         const auto a = generate_rays(kind.name, mesh, 200, 3), b = generate_rays(kind.name, mesh, 200, 3, defaults);
         ASSERT_EQ(a.size(), b.size()) << kind.name;
         for (std::size_t i = 0; i < a.size(); ++i) {

@@ -32,12 +32,12 @@ TEST(Spec, UnknownAcceleratorListsTheKnownOnes) {
 
 TEST(Spec, UnknownValueListsTheAllowedOnes) {
     const std::string e = error_of("brute:kernel=foo");
-    EXPECT_NE(e.find("unknown value 'foo' for 'kernel', expected one of mt, wt, mt64, wt64"), std::string::npos) << e;
+    EXPECT_NE(e.find("accelerator 'brute': bad value 'foo' for 'kernel', expected one of mt, wt, mt64, wt64"), std::string::npos) << e;
 }
 
 TEST(Spec, UnknownKeyListsTheValidKeys) {
     const std::string e = error_of("brute:split=sah");
-    EXPECT_NE(e.find("unknown parameter 'split' for 'brute', expected one of kernel"), std::string::npos) << e;
+    EXPECT_NE(e.find("accelerator 'brute': unknown parameter 'split', expected one of kernel"), std::string::npos) << e;
 }
 
 TEST(Spec, MalformedParametersAreRejected) {

@@ -111,7 +111,9 @@ needs = { max_error = 1e-3 }
 )"));
     const SceneNeeds& exact = sweep.scenes[0].needs;
     ASSERT_TRUE(exact.query && exact.max_error && exact.rays);
-    EXPECT_EQ(exact.text(), "query=any,max_error=0,rays=1e+08");
+    EXPECT_EQ(*exact.query, Query::any);
+    EXPECT_EQ(*exact.max_error, 0.0);
+    EXPECT_EQ(*exact.rays, 1e8);
     std::set<std::string> kept;
     for (const BenchCase& c : select_cases(sweep, "", Shard{}, true)) kept.insert(c.name());
     // Exact any-hit: the watertight kernels and CGAL's exact predicates only.
@@ -185,23 +187,23 @@ TEST_F(SweepFile, BadFilesNameTheFileLineAndKey) {
     const std::string scene = "[[scene]]\nname = \"s\"\ngenerator = \"sphere\"\n";
     const std::vector<Case> cases = {
         {"[run]\naccels = [\"brute\"]\nacels = 1\n" + scene, "unknown key 'acels' in [run]", 3},
-        {"[run]\naccels = [\"bvh:split=foo\"]\n" + scene, "unknown value 'foo' for 'split'", 2},
+        {"[run]\naccels = [\"bvh:split=foo\"]\n" + scene, "accelerator 'bvh': bad value 'foo' for 'split'", 2},
         {"[run]\naccels = [\"nosuch\"]\n" + scene, "unknown accelerator 'nosuch'", 2},
         {"[run]\naccels = [\"brute\"]\nthreads = \"two\"\n" + scene, "'threads' must be", 3},
         {"[run]\naccels = [\"brute\"]\nqueries = [\"nearest\"]\n" + scene, "unknown query 'nearest'", 3},
         {"[run]\naccels = [\"brute\"]\nrepetitions = 0\n" + scene, "'repetitions' must be at least 1", 3},
         {"[run]\naccels = [\"brute\"]\n[[scene]]\nname = \"s\"\ngenerator = \"cube\"\n", "unknown generator 'cube'", 5},
         {"[run]\naccels = [\"brute\"]\n" + scene + "set = { bumpz = 1 }\n", "unknown parameter 'bumpz'", 6},
-        {"[run]\naccels = [\"brute\"]\n" + scene + "set = { bumps = 7 }\n", "'bumps' = 7 is outside", 6},
+        {"[run]\naccels = [\"brute\"]\n" + scene + "set = { bumps = 7 }\n", "generator 'sphere': bad value '7' for 'bumps', expected a number in [0, 0.5]", 6},
         {"[run]\naccels = [\"brute\"]\n" + scene + "set = { bumps = \"big\" }\n", "must be a number", 6},
         {"[run]\naccels = [\"brute\"]\n" + scene + "tris = -5\n", "'tris' must be positive", 6},
         {"[run]\naccels = [\"brute\"]\n" + scene + "tris = [100, \"many\"]\n", "every item of 'tris'", 6},
         {"[run]\naccels = [\"brute\"]\n" + scene + "rays = \"lasers\"\n", "unknown ray kind 'lasers'", 6},
         {"[run]\naccels = [\"brute\"]\n" + scene + "colour = 1\n", "unknown key 'colour' in [[scene]]", 6},
         {"[run]\naccels = [\"brute\"]\n" + scene + "rays = \"inside\"\nray_set = { aim = \"edges\" }\n",
-         "'aim' in 'ray_set' must be one of random, features", 7},
+         "ray kind 'inside': bad value 'edges' for 'aim', expected one of random, features", 7},
         {"[run]\naccels = [\"brute\"]\n" + scene + "ray_set = { aim = \"features\" }\n",
-         "unknown parameter 'aim' for ray kind 'random'", 6},
+         "ray kind 'random': unknown parameter 'aim', expected none", 6},
         {"[run]\naccels = [\"brute\"]\n" + scene + "mesh = \"x.ply\"\n", "exactly one of 'generator' and 'mesh'", 3},
         {"[run]\naccels = [\"brute\"]\n" + scene + scene, "scene name 's' used twice", 6},
         {"[run]\naccels = [\"brute\"]\n", "at least one [[scene]]", 0},
