@@ -8,12 +8,7 @@ namespace raybench {
 namespace {
 
 const AcceleratorInfo& find_info(const std::string& name) {
-    std::vector<std::string> known;
-    for (const AcceleratorInfo& info : accelerator_registry()) {
-        if (info.name == name) return info;
-        known.push_back(info.name);
-    }
-    throw SpecError(unknown_name("accelerator", name, known));
+    return find_named<SpecError>(accelerator_registry(), "accelerator", name);
 }
 
 }  // namespace

@@ -54,4 +54,15 @@ ParamValues resolve_params(const std::string& owner, const std::vector<ParamInfo
 /// "unknown generator 'x', expected one of a, b": the same words for every registry.
 std::string unknown_name(const std::string& what, const std::string& name, const std::vector<std::string>& known);
 
+/// The entry of `registry` called `name`; throws Error(unknown_name(what, ...)).
+template <class Error, class Info>
+const Info& find_named(const std::vector<Info>& registry, const std::string& what, const std::string& name) {
+    std::vector<std::string> known;
+    for (const Info& info : registry) {
+        if (info.name == name) return info;
+        known.push_back(info.name);
+    }
+    throw Error(unknown_name(what, name, known));
+}
+
 }  // namespace raybench

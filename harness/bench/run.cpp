@@ -22,6 +22,7 @@
 
 #include "accuracy.h"
 #include "atomic_file.h"
+#include "bench/counters.h"
 #include "bench/json_text.h"
 #include "bench/sweep.h"
 #include "context.h"
@@ -201,30 +202,32 @@ private:
         // From the wall time of the traces themselves: Google Benchmark's
         // rate counters divide by the main thread's CPU time, which is wrong
         // for multi-threaded traces and on a loaded machine.
-        st.counters["rays_per_second"] = wall > 0 ? double(s.rays.size()) * double(st.iterations()) / wall : 0.0;
-        st.counters["rays"] = double(s.rays.size());
-        st.counters["triangles"] = tris;
-        st.counters["threads"] = c.threads;
-        st.counters["build_seconds"] = state_.build_seconds;
-        st.counters["memory_bytes"] = double(b.structure_bytes + b.geometry_bytes);
-        st.counters["structure_bytes"] = double(b.structure_bytes);
-        st.counters["geometry_bytes"] = double(b.geometry_bytes);
-        st.counters["bytes_per_triangle"] = tris > 0 ? double(b.structure_bytes + b.geometry_bytes) / tris : 0.0;
+        set_counter(st, counter::rays_per_second,
+                    wall > 0 ? double(s.rays.size()) * double(st.iterations()) / wall : 0.0);
+        set_counter(st, counter::rays, double(s.rays.size()));
+        set_counter(st, counter::triangles, tris);
+        set_counter(st, counter::threads, c.threads);
+        set_counter(st, counter::build_seconds, state_.build_seconds);
+        set_counter(st, counter::memory_bytes, double(b.structure_bytes + b.geometry_bytes));
+        set_counter(st, counter::structure_bytes, double(b.structure_bytes));
+        set_counter(st, counter::geometry_bytes, double(b.geometry_bytes));
+        set_counter(st, counter::bytes_per_triangle,
+                    tris > 0 ? double(b.structure_bytes + b.geometry_bytes) / tris : 0.0);
         if (state_.counted) {
-            st.counters["nodes_per_ray"] = state_.counts.nodes_per_ray();
-            st.counters["tris_per_ray"] = state_.counts.triangles_per_ray();
+            set_counter(st, counter::nodes_per_ray, state_.counts.nodes_per_ray());
+            set_counter(st, counter::tris_per_ray, state_.counts.triangles_per_ray());
         }
-        if (b.sah_cost >= 0) st.counters["sah_cost"] = b.sah_cost;
+        if (b.sah_cost >= 0) set_counter(st, counter::sah_cost, b.sah_cost);
         const AccuracyMetrics& a = state_.accuracy;
-        st.counters["misses"] = double(a.misses);
-        st.counters["false_hits"] = double(a.false_hits);
-        st.counters["wrong_prim"] = double(a.wrong_prim);
-        st.counters["max_rel_t_error"] = a.max_rel_t_error;
-        st.counters["p99_rel_t_error"] = a.p99_rel_t_error;
-        st.counters["simplify"] = c.simplify;
+        set_counter(st, counter::misses, double(a.misses));
+        set_counter(st, counter::false_hits, double(a.false_hits));
+        set_counter(st, counter::wrong_prim, double(a.wrong_prim));
+        set_counter(st, counter::max_rel_t_error, a.max_rel_t_error);
+        set_counter(st, counter::p99_rel_t_error, a.p99_rel_t_error);
+        set_counter(st, counter::simplify, c.simplify);
         if (c.simplify != 1.0 && c.query == Query::closest) {
-            st.counters["max_hit_distance"] = a.max_hit_distance;
-            st.counters["p99_hit_distance"] = a.p99_hit_distance;
+            set_counter(st, counter::max_hit_distance, a.max_hit_distance);
+            set_counter(st, counter::p99_hit_distance, a.p99_hit_distance);
         }
         st.SetLabel(state_.accel->spec());
     }

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "atomic_file.h"
+#include "bench/counters.h"
 #include "commands.h"
 #include "mesh_io.h"
 #include "rays/ray_io.h"
@@ -24,23 +25,24 @@ void write_stats(const Accelerator& accel, const TraceResult& r, std::size_t ray
                  const std::string& path) {
     const BuildStats& s = accel.stats();
     nlohmann::ordered_json j;
+    // The figures a bench counter also has go by its name (bench/counters.h).
+    const auto key = [](const CounterInfo& c) { return std::string(c.name); };
     j["spec"] = accel.spec();
     j["query"] = query_name(r.query);
-    j["threads"] = threads;
-    j["rays"] = rays;
-    j["build_seconds"] = s.build_seconds;
+    j[key(counter::threads)] = threads;
+    j[key(counter::rays)] = rays;
+    j[key(counter::build_seconds)] = s.build_seconds;
     j["trace_seconds"] = r.seconds;
-    j["rays_per_second"] = r.seconds > 0 ? double(rays) / r.seconds : 0.0;
-    // The same three figures, with the same names, as the bench counters.
-    j["memory_bytes"] = s.structure_bytes + s.geometry_bytes;
-    j["structure_bytes"] = s.structure_bytes;
-    j["geometry_bytes"] = s.geometry_bytes;
+    j[key(counter::rays_per_second)] = r.seconds > 0 ? double(rays) / r.seconds : 0.0;
+    j[key(counter::memory_bytes)] = s.structure_bytes + s.geometry_bytes;
+    j[key(counter::structure_bytes)] = s.structure_bytes;
+    j[key(counter::geometry_bytes)] = s.geometry_bytes;
     j["nodes"] = s.nodes;
     j["leaves"] = s.leaves;
     j["max_depth"] = s.max_depth;
     j["triangle_references"] = s.triangle_references;
     j["degenerate_triangles"] = s.degenerate_triangles;
-    if (s.sah_cost >= 0) j["sah_cost"] = s.sah_cost;
+    if (s.sah_cost >= 0) j[key(counter::sah_cost)] = s.sah_cost;
     AtomicFile file(path);
     file.stream() << std::setw(2) << j << "\n";
     file.commit();

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/counters.h"
 #include "bench/sweep.h"
 #include "generators/generator.h"
 #include "rays/ray_kinds.h"
@@ -262,6 +263,18 @@ TEST(DesignDoc, EveryRayKindAndItsParametersAreDocumented) {
     for (const auto& [key, kind] : code) code_pairs.insert(kind + ":" + key);
     for (const auto& [pair, row] : documented) doc_pairs.insert(pair.second + ":" + pair.first);
     expect_same(code_pairs, doc_pairs, "ray-kind parameters (kind:key)");
+}
+
+TEST(DesignDoc, TheCountersTableIsTheCounterTable) {
+    // Names and units, in order: the C++ table bench writes through.
+    std::vector<std::pair<std::string, std::string>> documented, code;
+    for (const auto& row : rows("### Counters"))
+        if (row.size() >= 2 && !backticked(row[0]).empty()) {
+            const std::size_t first = row[1].find_first_not_of(' '), last = row[1].find_last_not_of(' ');
+            documented.emplace_back(backticked(row[0])[0], row[1].substr(first, last - first + 1));
+        }
+    for (const CounterInfo& c : counter_table) code.emplace_back(std::string(c.name), std::string(c.unit));
+    EXPECT_EQ(code, documented);
 }
 
 TEST(DesignDoc, TheCasesTableIsTheCatalogue) {

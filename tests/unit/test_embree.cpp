@@ -219,15 +219,23 @@ TEST_P(EmbreeAgreement, ClosestAndAnyAgreeWithBruteForceDouble) {
     }
 }
 
+std::string agreement_name(const ::testing::TestParamInfo<EmbreeAgreement::ParamType>& info) {
+    std::string isa = std::get<3>(info.param);
+    std::erase(isa, '.');
+    return std::string(std::get<0>(info.param)) + "_robust" + std::get<1>(info.param) + "_" +
+           std::get<2>(info.param) + "_" + isa;
+}
+
+// Every build quality on the native ISA, and every ISA by name at medium
+// quality (the ISA changes the kernels, not the build).
 INSTANTIATE_TEST_SUITE_P(AllVariants, EmbreeAgreement,
                          ::testing::Combine(::testing::Values("low", "medium", "high"), ::testing::Values("0", "1"),
-                                            ::testing::ValuesIn(apis), ::testing::ValuesIn(isas())),
-                         [](const auto& info) {
-                             std::string isa = std::get<3>(info.param);
-                             std::erase(isa, '.');
-                             return std::string(std::get<0>(info.param)) + "_robust" + std::get<1>(info.param) +
-                                    "_" + std::get<2>(info.param) + "_" + isa;
-                         });
+                                            ::testing::ValuesIn(apis), ::testing::Values(std::string("native"))),
+                         agreement_name);
+INSTANTIATE_TEST_SUITE_P(EveryIsa, EmbreeAgreement,
+                         ::testing::Combine(::testing::Values("medium"), ::testing::Values("0", "1"),
+                                            ::testing::ValuesIn(apis), ::testing::ValuesIn(embree_supported_isas())),
+                         agreement_name);
 
 // --- closed-form answers --------------------------------------------------
 
