@@ -107,12 +107,7 @@ const std::vector<GeneratorInfo>& generator_registry() {
 }
 
 const GeneratorInfo& generator_info(const std::string& name) {
-    std::vector<std::string> known;
-    for (const GeneratorInfo& g : generator_registry()) {
-        if (g.name == name) return g;
-        known.push_back(g.name);
-    }
-    throw GeneratorError(unknown_name("generator", name, known));
+    return find_named<GeneratorError>(generator_registry(), "generator", name);
 }
 
 Mesh generate(const std::string& name, std::size_t tris, std::uint64_t seed,

@@ -10,12 +10,7 @@ const std::vector<RayKindInfo>& ray_kind_registry() {
 }
 
 const RayKindInfo& ray_kind_info(const std::string& name) {
-    std::vector<std::string> known;
-    for (const RayKindInfo& k : ray_kind_registry()) {
-        if (k.name == name) return k;
-        known.push_back(k.name);
-    }
-    throw RayKindError(unknown_name("ray kind", name, known));
+    return find_named<RayKindError>(ray_kind_registry(), "ray kind", name);
 }
 
 std::vector<Ray> generate_rays(const std::string& kind, const Mesh& mesh, std::size_t count, std::uint64_t seed,
