@@ -17,6 +17,11 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # SIMD paths on two ISAs. Results record which (`raybench_isa`).
 set(RAYBENCH_MARCH "native" CACHE STRING "-march= value: native, x86-64-v3, x86-64-v2, ... (empty: the compiler's default)")
 option(RAYBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The two engines raybench measures against. Without them the in-house
+# structures, the harness and their tests build alone (the sanitizer build of
+# scripts/test is such a build); `raybench list` shows what was compiled in.
+option(RAYBENCH_WITH_EMBREE "Compile in Intel Embree as the accelerator `embree`" ON)
+option(RAYBENCH_WITH_CGAL "Compile in CGAL's AABB_tree as the accelerator `cgal`" ON)
 
 add_compile_options(-Wall -Wextra)
 # No fused multiply-add contraction: with -march=native GCC would otherwise
@@ -42,8 +47,12 @@ endif()
 # default of OFF, which would otherwise win on a fresh configure.
 include(CTest)
 
-find_package(embree 3.13 REQUIRED)
-find_package(CGAL REQUIRED)
+if(RAYBENCH_WITH_EMBREE)
+  find_package(embree 3.13 REQUIRED)
+endif()
+if(RAYBENCH_WITH_CGAL)
+  find_package(CGAL REQUIRED)
+endif()
 # CGAL ships a FindOpenMesh.cmake of its own; take OpenMesh's config instead.
 find_package(OpenMesh CONFIG REQUIRED)
 find_package(benchmark REQUIRED)  # `raybench bench` runs on it

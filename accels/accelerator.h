@@ -7,11 +7,11 @@
 #include <span>
 #include <string>
 
-#include "core/hit.h"
-#include "core/mesh.h"
-#include "core/ray.h"
-#include "core/stats.h"
-#include "spec.h"
+#include "accels/core/hit.h"
+#include "accels/core/mesh.h"
+#include "accels/core/ray.h"
+#include "accels/core/stats.h"
+#include "accels/spec.h"
 
 namespace raybench {
 

@@ -3,9 +3,9 @@
 // tested against, and the cost every structure exists to avoid.
 #include <vector>
 
-#include "core/stats.h"
-#include "spec.h"
-#include "kernels/triangle_range.h"
+#include "accels/core/stats.h"
+#include "accels/kernels/triangle_range.h"
+#include "accels/spec.h"
 
 namespace raybench {
 

@@ -1,11 +1,11 @@
-#include "core/params.h"
+#include "accels/core/params.h"
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "core/text.h"
+#include "accels/core/text.h"
 
 namespace raybench {
 namespace {

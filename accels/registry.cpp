@@ -2,16 +2,20 @@
 // into a built accelerator.
 #include <chrono>
 
-#include "accelerator.h"
-#include "brute.h"
-#include "bvh/bvh_spec.h"
-#include "bvh/make_bvh.h"
-#include "external/cgal_accel.h"
-#include "external/embree_accel.h"
-#include "grid/grid.h"
-#include "kdtree/kdtree.h"
-#include "spec.h"
-#include "traced.h"
+#include "accels/accelerator.h"
+#include "accels/brute.h"
+#include "accels/bvh/bvh_spec.h"
+#include "accels/bvh/make_bvh.h"
+#include "accels/grid/grid.h"
+#include "accels/kdtree/kdtree.h"
+#include "accels/spec.h"
+#include "accels/traced.h"
+#if RAYBENCH_WITH_CGAL
+#include "accels/external/cgal_accel.h"
+#endif
+#if RAYBENCH_WITH_EMBREE
+#include "accels/external/embree_accel.h"
+#endif
 
 namespace raybench {
 namespace {
@@ -56,12 +60,16 @@ const std::vector<AcceleratorInfo>& accelerator_registry() {
          bvh_params(), make_bvh,
          in_house(Robustness::switchable, {"bvh:split=sah-binned,robust=1", "bvh:split=sah-binned,robust=0"},
                   "robust")},
+#if RAYBENCH_WITH_EMBREE
         {"embree", "Intel Embree " + embree_version() + " (its BVH and traversal; Embree ignores quality=high in robust mode)",
          embree_params(), make_embree,
          {false, false, "", Robustness::switchable, "robust", embree_stability_configurations}},
-        {"cgal", "CGAL 5.5 AABB_tree (first_intersection, do_intersect); kernel= is CGAL's geometric kernel",
+#endif
+#if RAYBENCH_WITH_CGAL
+        {"cgal", "CGAL " + cgal_version() + " AABB_tree (first_intersection, do_intersect); kernel= is CGAL's geometric kernel",
          {cgal_kernel_param()}, make_cgal_accelerator,
          {false, true, "", Robustness::none, "", [] { return std::vector<std::string>{"cgal"}; }}},
+#endif
     };
     return registry;
 }

@@ -1,6 +1,6 @@
-#include "spec.h"
+#include "accels/spec.h"
 
-#include "core/text.h"
+#include "accels/core/text.h"
 
 #include <sstream>
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "core/params.h"
-#include "kernels/kernel.h"
+#include "accels/core/params.h"
+#include "accels/kernels/kernel.h"
 
 namespace raybench {
 

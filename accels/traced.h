@@ -9,7 +9,7 @@
 // and is only ever handed rays for which is_traceable() holds.
 #include <utility>
 
-#include "accelerator.h"
+#include "accels/accelerator.h"
 
 namespace raybench {
 

@@ -27,5 +27,4 @@ add_library(datasets_gen STATIC
   rays/grazing.cpp
   rays/axis.cpp
 )
-target_include_directories(datasets_gen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(datasets_gen PUBLIC accels PRIVATE OpenMeshCore OpenMeshTools)

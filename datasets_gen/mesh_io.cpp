@@ -11,7 +11,7 @@
 // half-edge mesh), and the two must agree. Faces with a repeated corner are
 // kept as the file has them: they are zero-area triangles, and DESIGN.md keeps
 // those at their index.
-#include "mesh_io.h"
+#include "datasets_gen/mesh_io.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/exporter/BaseExporter.hh>
@@ -34,7 +34,7 @@
 #include <string_view>
 #include <vector>
 
-#include "atomic_file.h"
+#include "datasets_gen/atomic_file.h"
 
 namespace raybench {
 namespace {

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/mesh.h"
+#include "accels/core/mesh.h"
 
 namespace raybench {
 

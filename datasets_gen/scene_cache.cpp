@@ -1,4 +1,4 @@
-#include "scene_cache.h"
+#include "datasets_gen/scene_cache.h"
 
 #include <cstdlib>
 #include <cstring>
@@ -8,7 +8,7 @@
 #include <string_view>
 #include <type_traits>
 
-#include "atomic_file.h"
+#include "datasets_gen/atomic_file.h"
 
 namespace raybench {
 namespace {

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "core/hit.h"
-#include "core/mesh.h"
-#include "core/ray.h"
+#include "accels/core/hit.h"
+#include "accels/core/mesh.h"
+#include "accels/core/ray.h"
 
 namespace raybench {
 

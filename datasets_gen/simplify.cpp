@@ -1,5 +1,5 @@
 // Our Mesh -> OpenMesh TriMesh -> DecimaterT with ModQuadricT -> our Mesh.
-#include "simplify.h"
+#include "datasets_gen/simplify.h"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>

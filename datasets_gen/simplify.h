@@ -3,7 +3,7 @@
 // error collapses), for the speed-against-accuracy trade of a coarser mesh.
 #include <stdexcept>
 
-#include "core/mesh.h"
+#include "accels/core/mesh.h"
 
 namespace raybench {
 

@@ -9,7 +9,6 @@ add_library(raybench_harness STATIC
   stability/run.cpp
   stability/table.cpp
 )
-target_include_directories(raybench_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The commit compiled, checked at every build (a header rewritten only when it changes).
 add_custom_target(raybench_build_info
@@ -18,7 +17,7 @@ add_custom_target(raybench_build_info
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_info.h
   COMMENT "Recording the compiled commit")
 add_dependencies(raybench_harness raybench_build_info)
-target_include_directories(raybench_harness PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(raybench_harness PRIVATE ${PROJECT_BINARY_DIR})  # "harness/build_info.h"
 target_link_libraries(raybench_harness PUBLIC accels datasets_gen TBB::tbb nlohmann_json::nlohmann_json
                       fmt::fmt benchmark::benchmark tomlplusplus::tomlplusplus OpenSSL::Crypto)
 
@@ -28,7 +27,7 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" raybench_build_type_upper)
 string(JOIN " " raybench_cxx_flags ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${raybench_build_type_upper}}
        ${raybench_compile_options})
 set_source_files_properties(context.cpp PROPERTIES COMPILE_DEFINITIONS
-  "RAYBENCH_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";RAYBENCH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";RAYBENCH_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";RAYBENCH_CXX_FLAGS=\"${raybench_cxx_flags}\";RAYBENCH_CGAL_VERSION=\"${CGAL_VERSION}\"")
+  "RAYBENCH_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";RAYBENCH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";RAYBENCH_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";RAYBENCH_CXX_FLAGS=\"${raybench_cxx_flags}\"")
 
 add_executable(raybench
   main.cpp
@@ -41,6 +40,9 @@ add_executable(raybench
   cli/stability.cpp
 )
 target_link_libraries(raybench PRIVATE raybench_harness CLI11::CLI11)
+# CLI11 2.1 is header-only: GCC spends about 20 s generating its inline code
+# in every translation unit that includes it, so the commands compile as one.
+set_target_properties(raybench PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 
 # Measures what the harness adds over a bare timing loop (issue notes).
 add_executable(raybench_overhead bench/overhead_main.cpp)

@@ -1,4 +1,4 @@
-#include "accuracy.h"
+#include "harness/accuracy.h"
 
 #include <algorithm>
 #include <cmath>

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <span>
 
-#include "core/hit.h"
-#include "core/ray.h"
+#include "accels/core/hit.h"
+#include "accels/core/ray.h"
 
 namespace raybench {
 

@@ -1,4 +1,4 @@
-#include "context.h"
+#include "harness/context.h"
 
 #include <sys/utsname.h>
 #include <unistd.h>
@@ -9,9 +9,14 @@
 #include <sstream>
 #include <thread>
 
-#include "build_info.h"
-#include "external/embree_accel.h"
-#include "mesh_io.h"
+#include "datasets_gen/mesh_io.h"
+#include "harness/build_info.h"
+#if RAYBENCH_WITH_CGAL
+#include "accels/external/cgal_accel.h"
+#endif
+#if RAYBENCH_WITH_EMBREE
+#include "accels/external/embree_accel.h"
+#endif
 
 namespace raybench {
 namespace {
@@ -104,11 +109,16 @@ std::vector<std::pair<std::string, std::string>> run_context() {
         {"machine_fingerprint", machine_fingerprint()},
         {"memory_total", memory_total()},
         {"os", os_release()},
-        {"embree_version", embree_version()},
-        {"embree_isa", embree_native_isa()},  // what `isa=native` resolves to; a spec may name another
-        {"cgal_version", RAYBENCH_CGAL_VERSION},  // header-only: the version compiled in
         {"openmesh_version", openmesh_version()},
     };
+    // The engines compiled in (a build may leave either out).
+#if RAYBENCH_WITH_EMBREE
+    context.emplace_back("embree_version", embree_version());
+    context.emplace_back("embree_isa", embree_native_isa());  // what `isa=native` resolves to; a spec may name another
+#endif
+#if RAYBENCH_WITH_CGAL
+    context.emplace_back("cgal_version", cgal_version());
+#endif
     // The source tree moved on since the build (or was never a repository:
     // then nothing is said).
     const std::string compiled = RAYBENCH_COMMIT;

@@ -4,7 +4,7 @@
 #include <exception>
 #include <iostream>
 
-#include "cli/commands.h"
+#include "harness/cli/commands.h"
 
 int main(int argc, char** argv) {
     CLI::App app{"raybench: benchmark and analysis harness for ray/triangle-mesh acceleration structures"};

@@ -1,4 +1,4 @@
-#include "trace.h"
+#include "harness/trace.h"
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -7,8 +7,8 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "atomic_file.h"
-#include "core/fp_mode.h"
+#include "accels/core/fp_mode.h"
+#include "datasets_gen/atomic_file.h"
 
 namespace raybench {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "accelerator.h"
+#include "accels/accelerator.h"
 
 namespace raybench {
 

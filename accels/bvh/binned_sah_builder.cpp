@@ -4,7 +4,7 @@
 // one pass, and the bins-1 planes between slices are the candidate splits.
 #include <limits>
 
-#include "bvh/top_down.h"
+#include "accels/bvh/top_down.h"
 
 namespace raybench {
 namespace {

@@ -1,8 +1,8 @@
 // The builders' input, the dispatch over the builders, and the measures
 // every BVH reports of its tree.
-#include "bvh/builder.h"
+#include "accels/bvh/builder.h"
 
-#include "core/mesh.h"
+#include "accels/core/mesh.h"
 
 namespace raybench {
 

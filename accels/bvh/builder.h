@@ -15,8 +15,8 @@
 #include <string_view>
 #include <vector>
 
-#include "bvh/node.h"
-#include "core/aabb.h"
+#include "accels/bvh/node.h"
+#include "accels/core/aabb.h"
 
 namespace raybench {
 

@@ -4,7 +4,7 @@
 // 64-byte line stored structure of arrays, so one 2-lane slab test decides
 // both children; the traversal (nearer child first, pruning by the closest
 // hit so far, leaves tested from their parent's lane) is the wide one.
-#include "bvh/wide_bvh.h"
+#include "accels/bvh/wide_bvh.h"
 
 namespace raybench {
 

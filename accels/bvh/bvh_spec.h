@@ -2,9 +2,9 @@
 // The `bvh:` spec: its parameters and what they mean for the build.
 #include <vector>
 
-#include "bvh/builder.h"
-#include "kernels/kernel.h"
-#include "spec.h"
+#include "accels/bvh/builder.h"
+#include "accels/kernels/kernel.h"
+#include "accels/spec.h"
 
 namespace raybench {
 

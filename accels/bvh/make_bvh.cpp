@@ -1,10 +1,10 @@
 // One translation unit instantiates every BVH variant, so the registry stays
 // cheap to compile.
-#include "bvh/make_bvh.h"
+#include "accels/bvh/make_bvh.h"
 
-#include "bvh/bvh.h"
-#include "bvh/wide_bvh.h"
-#include "traced.h"
+#include "accels/bvh/bvh.h"
+#include "accels/bvh/wide_bvh.h"
+#include "accels/traced.h"
 
 namespace raybench {
 

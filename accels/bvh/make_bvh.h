@@ -2,7 +2,7 @@
 // The `bvh:` entry of the accelerator registry.
 #include <memory>
 
-#include "accelerator.h"
+#include "accels/accelerator.h"
 
 namespace raybench {
 

@@ -1,5 +1,5 @@
 // Object-median BVH: the baseline the SAH builders must beat.
-#include "bvh/top_down.h"
+#include "accels/bvh/top_down.h"
 
 namespace raybench {
 namespace {

@@ -5,7 +5,7 @@
 // two children side by side in SIMD lanes (WideNode<2>, wide_bvh.h).
 #include <cstdint>
 
-#include "core/aabb.h"
+#include "accels/core/aabb.h"
 
 namespace raybench {
 

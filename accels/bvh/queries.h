@@ -5,8 +5,8 @@
 // outside the traversal loop.
 #include <cmath>
 
-#include "core/hit.h"
-#include "core/ray.h"
+#include "accels/core/hit.h"
+#include "accels/core/ray.h"
 
 namespace raybench {
 

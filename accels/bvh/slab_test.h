@@ -10,9 +10,9 @@
 // NaN never tightens the interval, so the ray counts as inside the slab.
 #include <cstdint>
 
-#include "core/aabb.h"
-#include "core/ray.h"
-#include "leaves/lanes.h"
+#include "accels/core/aabb.h"
+#include "accels/core/ray.h"
+#include "accels/leaves/lanes.h"
 
 namespace raybench {
 

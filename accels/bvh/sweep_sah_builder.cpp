@@ -5,7 +5,7 @@
 #include <limits>
 #include <numeric>
 
-#include "bvh/top_down.h"
+#include "accels/bvh/top_down.h"
 
 namespace raybench {
 namespace {

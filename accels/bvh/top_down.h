@@ -14,7 +14,7 @@
 #include <span>
 #include <vector>
 
-#include "bvh/builder.h"
+#include "accels/bvh/builder.h"
 
 namespace raybench::bvh_build {
 

@@ -15,15 +15,15 @@
 #include <span>
 #include <utility>
 
-#include "bvh/builder.h"
-#include "bvh/bvh_spec.h"
-#include "bvh/queries.h"
-#include "bvh/slab_test.h"
-#include "bvh/top_down.h"
-#include "core/stats.h"
-#include "leaves/huge_page_allocator.h"
-#include "leaves/leaf_triangles.h"
-#include "leaves/prefetch.h"
+#include "accels/bvh/builder.h"
+#include "accels/bvh/bvh_spec.h"
+#include "accels/bvh/queries.h"
+#include "accels/bvh/slab_test.h"
+#include "accels/bvh/top_down.h"
+#include "accels/core/stats.h"
+#include "accels/leaves/huge_page_allocator.h"
+#include "accels/leaves/leaf_triangles.h"
+#include "accels/leaves/prefetch.h"
 
 namespace raybench {
 

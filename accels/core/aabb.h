@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/ray.h"
-#include "core/vec.h"
+#include "accels/core/ray.h"
+#include "accels/core/vec.h"
 
 namespace raybench {
 

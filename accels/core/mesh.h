@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/aabb.h"
-#include "core/vec.h"
+#include "accels/core/aabb.h"
+#include "accels/core/vec.h"
 
 namespace raybench {
 

@@ -1,7 +1,7 @@
 #pragma once
 #include <cmath>
 
-#include "core/vec.h"
+#include "accels/core/vec.h"
 
 namespace raybench {
 

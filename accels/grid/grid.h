@@ -13,19 +13,17 @@
 //
 // No mailbox: a triangle met again in a later cell is simply tested again.
 // Retesting is idempotent (the same ray and triangle give the same answer, and
-// best.t only shrinks). Measured on a 1M-triangle bumpy sphere with 1M random
-// rays, a per-ray direct-mapped cache of 8 (or 32) tested ids on the stack
-// saved only 4% (9%) of the triangle tests at res=auto and its closest-hit
-// rate was within run-to-run noise of the plain loop; without it every cell is
-// one call of the leaf loop all structures share. A global mailbox (one stamp
-// per triangle) is ruled out: it is not thread-safe.
+// best.t only shrinks), and a per-ray cache of tested ids saved too few tests
+// to pay for itself (PERFORMANCE.md), so every cell is one call of the leaf
+// loop all structures share. A global mailbox (one stamp per triangle) is
+// ruled out: it is not thread-safe.
 #include <cmath>
 
-#include "core/aabb.h"
-#include "core/stats.h"
-#include "grid/grid_cells.h"
-#include "kernels/triangle_range.h"
-#include "spec.h"
+#include "accels/core/aabb.h"
+#include "accels/core/stats.h"
+#include "accels/grid/grid_cells.h"
+#include "accels/kernels/triangle_range.h"
+#include "accels/spec.h"
 
 namespace raybench {
 

@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include "grid/grid_cells.h"
-#include "grid/triangle_box_overlap.h"
+#include "accels/grid/grid_cells.h"
+#include "accels/grid/triangle_box_overlap.h"
 
 namespace raybench {
 

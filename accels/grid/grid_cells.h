@@ -14,10 +14,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/aabb.h"
-#include "core/mesh.h"
-#include "kernels/triangle_range.h"
-#include "spec.h"
+#include "accels/core/aabb.h"
+#include "accels/core/mesh.h"
+#include "accels/kernels/triangle_range.h"
+#include "accels/spec.h"
 
 namespace raybench {
 

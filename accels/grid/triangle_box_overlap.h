@@ -14,8 +14,8 @@
 // geometry and not on rounding (the builder adds its own safety margin).
 #include <algorithm>
 
-#include "core/aabb.h"
-#include "core/vec.h"
+#include "accels/core/aabb.h"
+#include "accels/core/vec.h"
 
 namespace raybench {
 

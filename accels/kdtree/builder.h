@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "kdtree/kdtree.h"
+#include "accels/kdtree/kdtree.h"
 
 namespace raybench {
 

@@ -8,13 +8,13 @@
 #include <utility>
 #include <vector>
 
-#include "core/aabb.h"
-#include "core/mesh.h"
-#include "core/stats.h"
-#include "leaves/huge_page_allocator.h"
-#include "leaves/leaf_triangles.h"
-#include "leaves/prefetch.h"
-#include "spec.h"
+#include "accels/core/aabb.h"
+#include "accels/core/mesh.h"
+#include "accels/core/stats.h"
+#include "accels/leaves/huge_page_allocator.h"
+#include "accels/leaves/leaf_triangles.h"
+#include "accels/leaves/prefetch.h"
+#include "accels/spec.h"
 
 namespace raybench {
 

@@ -2,7 +2,7 @@
 // kd-tree reports whichever builder made it.
 #include <algorithm>
 
-#include "kdtree/builder.h"
+#include "accels/kdtree/builder.h"
 
 namespace raybench {
 

@@ -24,7 +24,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "kdtree/builder.h"
+#include "accels/kdtree/builder.h"
 
 namespace raybench {
 namespace {

@@ -15,8 +15,8 @@
 // finds it whichever cell the traversal assigns that point to.
 #include <algorithm>
 
-#include "kdtree/builder.h"
-#include "kdtree/median_of_medians.h"
+#include "accels/kdtree/builder.h"
+#include "accels/kdtree/median_of_medians.h"
 
 namespace raybench {
 namespace {

@@ -10,8 +10,8 @@
 #include <type_traits>
 #include <utility>
 
-#include "kernels/moller_trumbore.h"
-#include "kernels/watertight.h"
+#include "accels/kernels/moller_trumbore.h"
+#include "accels/kernels/watertight.h"
 
 namespace raybench {
 

@@ -9,9 +9,9 @@
 //   u = (R . e2) / den,  v = -(R . e1) / den,  t = (c . Ng) / den.
 // Two-sided: the sign of den is not tested. Conditions are written so that a
 // NaN fails them.
-#include "core/mesh.h"
-#include "core/ray.h"
-#include "kernels/triangle_hit.h"
+#include "accels/core/mesh.h"
+#include "accels/core/ray.h"
+#include "accels/kernels/triangle_hit.h"
 
 namespace raybench {
 

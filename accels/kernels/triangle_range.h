@@ -4,9 +4,9 @@
 // its i-th triangle and that triangle's mesh index.
 #include <cstdint>
 
-#include "core/hit.h"
-#include "core/mesh.h"
-#include "kernels/triangle_hit.h"
+#include "accels/core/hit.h"
+#include "accels/core/mesh.h"
+#include "accels/kernels/triangle_hit.h"
 
 namespace raybench {
 

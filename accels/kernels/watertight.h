@@ -17,9 +17,9 @@
 #include <type_traits>
 #include <utility>
 
-#include "core/mesh.h"
-#include "core/ray.h"
-#include "kernels/triangle_hit.h"
+#include "accels/core/mesh.h"
+#include "accels/core/ray.h"
+#include "accels/kernels/triangle_hit.h"
 
 namespace raybench {
 

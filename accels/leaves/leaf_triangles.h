@@ -12,12 +12,12 @@
 #include <type_traits>
 #include <utility>
 
-#include "core/hit.h"
-#include "core/mesh.h"
-#include "kernels/kernel.h"
-#include "kernels/triangle_range.h"
-#include "leaves/huge_page_allocator.h"
-#include "leaves/triangle_pack.h"
+#include "accels/core/hit.h"
+#include "accels/core/mesh.h"
+#include "accels/kernels/kernel.h"
+#include "accels/kernels/triangle_range.h"
+#include "accels/leaves/huge_page_allocator.h"
+#include "accels/leaves/triangle_pack.h"
 
 namespace raybench {
 

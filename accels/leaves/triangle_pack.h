@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <limits>
 
-#include "core/mesh.h"
-#include "kernels/moller_trumbore.h"
-#include "leaves/lanes.h"
+#include "accels/core/mesh.h"
+#include "accels/kernels/moller_trumbore.h"
+#include "accels/leaves/lanes.h"
 
 namespace raybench {
 

@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <unordered_map>
 
-#include "core/vec.h"
-#include "generators/quad_grid.h"
-#include "generators/shape.h"
+#include "accels/core/vec.h"
+#include "datasets_gen/generators/quad_grid.h"
+#include "datasets_gen/generators/shape.h"
 
 namespace raybench {
 

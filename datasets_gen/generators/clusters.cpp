@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "generators/shape.h"
-#include "random.h"
+#include "datasets_gen/generators/shape.h"
+#include "datasets_gen/random.h"
 
 namespace raybench {
 namespace {

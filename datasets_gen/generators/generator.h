@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/mesh.h"
-#include "core/params.h"
+#include "accels/core/mesh.h"
+#include "accels/core/params.h"
 
 namespace raybench {
 

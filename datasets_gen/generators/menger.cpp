@@ -9,9 +9,9 @@
 #include <cstdlib>
 #include <tuple>
 
-#include "generators/cell_surface.h"
-#include "generators/shape.h"
-#include "random.h"
+#include "datasets_gen/generators/cell_surface.h"
+#include "datasets_gen/generators/shape.h"
+#include "datasets_gen/random.h"
 
 namespace raybench {
 namespace {

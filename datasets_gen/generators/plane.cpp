@@ -1,10 +1,10 @@
 // A tessellated plane: a grid of quads over [-1, 1]^2 at z = 0, every interior
 // edge shared by two triangles. The seed jitters the interior vertices within
 // the plane, so the shared edges run at varied angles.
-#include "generators/grid_fit.h"
-#include "generators/quad_grid.h"
-#include "generators/shape.h"
-#include "random.h"
+#include "datasets_gen/generators/grid_fit.h"
+#include "datasets_gen/generators/quad_grid.h"
+#include "datasets_gen/generators/shape.h"
+#include "datasets_gen/random.h"
 
 namespace raybench {
 namespace {

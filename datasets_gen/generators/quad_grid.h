@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "generators/shape.h"
+#include "datasets_gen/generators/shape.h"
 
 namespace raybench {
 

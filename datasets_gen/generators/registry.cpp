@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <utility>
 
-#include "generators/generator.h"
-#include "generators/shape.h"
-#include "random.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/generators/shape.h"
+#include "datasets_gen/random.h"
 
 namespace raybench {
 namespace {

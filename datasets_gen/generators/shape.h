@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "core/mesh.h"
-#include "core/vec.h"
-#include "generators/generator.h"
+#include "accels/core/mesh.h"
+#include "accels/core/vec.h"
+#include "datasets_gen/generators/generator.h"
 
 namespace raybench {
 

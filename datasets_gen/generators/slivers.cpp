@@ -3,8 +3,8 @@
 // A kd-tree or a spatial-split BVH must reference each in many cells.
 #include <cmath>
 
-#include "generators/shape.h"
-#include "random.h"
+#include "datasets_gen/generators/shape.h"
+#include "datasets_gen/random.h"
 
 namespace raybench {
 namespace {

@@ -1,7 +1,7 @@
 // Unrelated triangles scattered through a cube: no shared vertices, much
 // overlap, the worst case for a structure that assumes a surface.
-#include "generators/shape.h"
-#include "random.h"
+#include "datasets_gen/generators/shape.h"
+#include "datasets_gen/random.h"
 
 namespace raybench {
 namespace {

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "generators/grid_fit.h"
-#include "generators/shape.h"
-#include "generators/value_noise.h"
+#include "datasets_gen/generators/grid_fit.h"
+#include "datasets_gen/generators/shape.h"
+#include "datasets_gen/generators/value_noise.h"
 
 namespace raybench {
 namespace {

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "generators/cell_surface.h"
-#include "generators/shape.h"
+#include "datasets_gen/generators/cell_surface.h"
+#include "datasets_gen/generators/shape.h"
 
 namespace raybench {
 namespace {

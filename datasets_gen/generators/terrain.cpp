@@ -2,9 +2,9 @@
 // a fractal sum of value noise, wound counter-clockwise seen from +z.
 #include <algorithm>
 
-#include "generators/grid_fit.h"
-#include "generators/shape.h"
-#include "generators/value_noise.h"
+#include "datasets_gen/generators/grid_fit.h"
+#include "datasets_gen/generators/shape.h"
+#include "datasets_gen/generators/value_noise.h"
 
 namespace raybench {
 namespace {

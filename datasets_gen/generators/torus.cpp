@@ -4,10 +4,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "generators/grid_fit.h"
-#include "generators/quad_grid.h"
-#include "generators/shape.h"
-#include "random.h"
+#include "datasets_gen/generators/grid_fit.h"
+#include "datasets_gen/generators/quad_grid.h"
+#include "datasets_gen/generators/shape.h"
+#include "datasets_gen/random.h"
 
 namespace raybench {
 namespace {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/vec.h"
-#include "random.h"
+#include "accels/core/vec.h"
+#include "datasets_gen/random.h"
 
 namespace raybench {
 

@@ -8,8 +8,8 @@
 // (coordinate along the ray equal to the vertex's) and run in a second plane
 // through that vertex (one more coordinate equal to it): on a mesh with rings
 // or grids of vertices they pass exactly through vertices and along edges.
-#include "rays/kinds.h"
-#include "rays/sampling.h"
+#include "datasets_gen/rays/kinds.h"
+#include "datasets_gen/rays/sampling.h"
 
 namespace raybench {
 namespace {

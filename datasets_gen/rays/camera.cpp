@@ -2,8 +2,8 @@
 // bounds, one per pixel centre of a square image, row by row.
 #include <cmath>
 
-#include "rays/kinds.h"
-#include "rays/sampling.h"
+#include "datasets_gen/rays/kinds.h"
+#include "datasets_gen/rays/sampling.h"
 
 namespace raybench {
 namespace {

@@ -1,9 +1,9 @@
 // Secondary rays of a diffuse bounce: from the first hits of primary rays,
 // cosine-weighted about the hit triangle's geometric normal (turned towards
 // the primary ray), from origins offset off the surface.
-#include "rays/kinds.h"
-#include "rays/sampling.h"
-#include "rays/surface_points.h"
+#include "datasets_gen/rays/kinds.h"
+#include "datasets_gen/rays/sampling.h"
+#include "datasets_gen/rays/surface_points.h"
 
 namespace raybench {
 namespace {

@@ -10,8 +10,8 @@
 #include <algorithm>
 #include <utility>
 
-#include "rays/kinds.h"
-#include "rays/sampling.h"
+#include "datasets_gen/rays/kinds.h"
+#include "datasets_gen/rays/sampling.h"
 
 namespace raybench {
 namespace {

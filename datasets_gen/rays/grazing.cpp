@@ -6,8 +6,8 @@
 // a float direction gets, not exactly the drawn one.
 #include <cmath>
 
-#include "rays/kinds.h"
-#include "rays/sampling.h"
+#include "datasets_gen/rays/kinds.h"
+#include "datasets_gen/rays/sampling.h"
 
 namespace raybench {
 namespace {

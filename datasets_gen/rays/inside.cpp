@@ -2,8 +2,8 @@
 // every miss is a leak. `aim=random` spreads directions uniformly, which
 // almost never meets an edge; `aim=features` sends every ray exactly through
 // a vertex or an edge midpoint, where a kernel that is not watertight leaks.
-#include "rays/kinds.h"
-#include "rays/sampling.h"
+#include "datasets_gen/rays/kinds.h"
+#include "datasets_gen/rays/sampling.h"
 
 namespace raybench {
 namespace {

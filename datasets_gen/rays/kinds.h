@@ -1,6 +1,6 @@
 #pragma once
 // One function per ray kind, each defined in its own file; the registry lists them.
-#include "rays/ray_kinds.h"
+#include "datasets_gen/rays/ray_kinds.h"
 
 namespace raybench {
 

@@ -1,7 +1,7 @@
 // Incoherent rays: origins uniform in the mesh bounds enlarged by half,
 // directions uniform on the sphere.
-#include "rays/kinds.h"
-#include "rays/sampling.h"
+#include "datasets_gen/rays/kinds.h"
+#include "datasets_gen/rays/sampling.h"
 
 namespace raybench {
 namespace {

@@ -1,4 +1,4 @@
-#include "rays/ray_io.h"
+#include "datasets_gen/rays/ray_io.h"
 
 #include <array>
 #include <charconv>
@@ -7,7 +7,7 @@
 #include <iterator>
 #include <string_view>
 
-#include "atomic_file.h"
+#include "datasets_gen/atomic_file.h"
 
 namespace raybench {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/ray.h"
+#include "accels/core/ray.h"
 
 namespace raybench {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "core/mesh.h"
-#include "core/params.h"
-#include "core/ray.h"
+#include "accels/core/mesh.h"
+#include "accels/core/params.h"
+#include "accels/core/ray.h"
 
 namespace raybench {
 

@@ -1,5 +1,5 @@
 // The ray-kind registry and the checks every kind shares.
-#include "rays/kinds.h"
+#include "datasets_gen/rays/kinds.h"
 
 namespace raybench {
 

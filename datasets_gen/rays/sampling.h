@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/aabb.h"
-#include "core/vec.h"
-#include "random.h"
+#include "accels/core/aabb.h"
+#include "accels/core/vec.h"
+#include "datasets_gen/random.h"
 
 namespace raybench {
 

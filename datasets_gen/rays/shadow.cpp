@@ -1,9 +1,9 @@
 // Shadow rays for any-hit queries: from the first hits of primary rays to a
 // point light, with direction = light - origin and tmax = 1, so the ray ends
 // exactly at the light (to within the rounding of the direction).
-#include "rays/kinds.h"
-#include "rays/sampling.h"
-#include "rays/surface_points.h"
+#include "datasets_gen/rays/kinds.h"
+#include "datasets_gen/rays/sampling.h"
+#include "datasets_gen/rays/surface_points.h"
 
 namespace raybench {
 namespace {

@@ -1,9 +1,9 @@
-#include "rays/surface_points.h"
+#include "datasets_gen/rays/surface_points.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "accelerator.h"
+#include "accels/accelerator.h"
 
 namespace raybench {
 namespace {

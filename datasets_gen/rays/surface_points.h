@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/mesh.h"
-#include "rays/ray_kinds.h"
+#include "accels/core/mesh.h"
+#include "datasets_gen/rays/ray_kinds.h"
 
 namespace raybench {
 

@@ -16,12 +16,12 @@
 #include <string>
 #include <vector>
 
-#include "accelerator.h"
-#include "context.h"
-#include "core/fp_mode.h"
-#include "generators/generator.h"
-#include "rays/ray_kinds.h"
-#include "trace.h"
+#include "accels/accelerator.h"
+#include "accels/core/fp_mode.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/rays/ray_kinds.h"
+#include "harness/context.h"
+#include "harness/trace.h"
 
 using namespace raybench;
 using Clock = std::chrono::steady_clock;

@@ -2,7 +2,7 @@
 // What is timed is only the tracing of the scene's rays (wall time, all
 // threads); the build is timed apart, over its own repetitions, and the
 // counting traversal and the accuracy check run outside the timed loop.
-#include "bench/run.h"
+#include "harness/bench/run.h"
 
 #include <benchmark/benchmark.h>
 
@@ -20,18 +20,18 @@
 
 #include <nlohmann/json.hpp>
 
-#include "accuracy.h"
-#include "atomic_file.h"
-#include "bench/counters.h"
-#include "bench/json_text.h"
-#include "bench/sweep.h"
-#include "context.h"
-#include "generators/generator.h"
-#include "mesh_io.h"
-#include "rays/ray_kinds.h"
-#include "scene_cache.h"
-#include "simplify.h"
-#include "trace.h"
+#include "datasets_gen/atomic_file.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/mesh_io.h"
+#include "datasets_gen/rays/ray_kinds.h"
+#include "datasets_gen/scene_cache.h"
+#include "datasets_gen/simplify.h"
+#include "harness/accuracy.h"
+#include "harness/bench/counters.h"
+#include "harness/bench/json_text.h"
+#include "harness/bench/sweep.h"
+#include "harness/context.h"
+#include "harness/trace.h"
 
 namespace raybench {
 

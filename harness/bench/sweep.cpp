@@ -1,6 +1,6 @@
 // The only translation unit that includes toml++ (header-only and slow to
 // compile).
-#include "bench/sweep.h"
+#include "harness/bench/sweep.h"
 
 #include <openssl/evp.h>
 
@@ -11,9 +11,9 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "generators/generator.h"
-#include "rays/ray_kinds.h"
-#include "spec.h"
+#include "accels/spec.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/rays/ray_kinds.h"
 
 namespace raybench {
 namespace {

@@ -2,8 +2,8 @@
 //                 [--threads T] [--shard i/N] [--cache DIR]`
 #include <memory>
 
-#include "bench/run.h"
-#include "commands.h"
+#include "harness/bench/run.h"
+#include "harness/cli/commands.h"
 
 namespace raybench::cli {
 

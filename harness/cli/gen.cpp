@@ -2,10 +2,10 @@
 #include <iostream>
 #include <memory>
 
-#include "assignments.h"
-#include "commands.h"
-#include "generators/generator.h"
-#include "mesh_io.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/mesh_io.h"
+#include "harness/cli/assignments.h"
+#include "harness/cli/commands.h"
 
 namespace raybench::cli {
 namespace {

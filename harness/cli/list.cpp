@@ -3,10 +3,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "commands.h"
-#include "generators/generator.h"
-#include "rays/ray_kinds.h"
-#include "spec.h"
+#include "accels/spec.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/rays/ray_kinds.h"
+#include "harness/cli/commands.h"
 
 namespace raybench::cli {
 namespace {

@@ -2,11 +2,11 @@
 #include <iostream>
 #include <memory>
 
-#include "assignments.h"
-#include "commands.h"
-#include "mesh_io.h"
-#include "rays/ray_io.h"
-#include "rays/ray_kinds.h"
+#include "datasets_gen/mesh_io.h"
+#include "datasets_gen/rays/ray_io.h"
+#include "datasets_gen/rays/ray_kinds.h"
+#include "harness/cli/assignments.h"
+#include "harness/cli/commands.h"
 
 namespace raybench::cli {
 namespace {

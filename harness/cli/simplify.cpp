@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "commands.h"
-#include "mesh_io.h"
-#include "simplify.h"
+#include "datasets_gen/mesh_io.h"
+#include "datasets_gen/simplify.h"
+#include "harness/cli/commands.h"
 
 namespace raybench::cli {
 namespace {

@@ -2,9 +2,9 @@
 #include <iostream>
 #include <memory>
 
-#include "commands.h"
-#include "stability/run.h"
-#include "stability/table.h"
+#include "harness/cli/commands.h"
+#include "harness/stability/run.h"
+#include "harness/stability/table.h"
 
 namespace raybench::cli {
 namespace {

@@ -6,12 +6,12 @@
 #include <iostream>
 #include <memory>
 
-#include "atomic_file.h"
-#include "bench/counters.h"
-#include "commands.h"
-#include "mesh_io.h"
-#include "rays/ray_io.h"
-#include "trace.h"
+#include "datasets_gen/atomic_file.h"
+#include "datasets_gen/mesh_io.h"
+#include "datasets_gen/rays/ray_io.h"
+#include "harness/bench/counters.h"
+#include "harness/cli/commands.h"
+#include "harness/trace.h"
 
 namespace raybench::cli {
 namespace {

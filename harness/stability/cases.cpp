@@ -5,20 +5,20 @@
 // geometry: origins strictly inside a closed mesh, rays through float
 // vertices, or coordinates that are dyadic numbers with few bits, so that
 // every product and sum a kernel forms along the way is exact.
-#include "stability/cases.h"
+#include "harness/stability/cases.h"
 
 #include <cmath>
 #include <limits>
 #include <map>
 #include <stdexcept>
 
-#include "accelerator.h"
-#include "accuracy.h"
-#include "generators/generator.h"
-#include "random.h"
-#include "rays/ray_kinds.h"
-#include "rays/sampling.h"
-#include "rays/surface_points.h"
+#include "accels/accelerator.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/random.h"
+#include "datasets_gen/rays/ray_kinds.h"
+#include "datasets_gen/rays/sampling.h"
+#include "datasets_gen/rays/surface_points.h"
+#include "harness/accuracy.h"
 
 namespace raybench {
 namespace {

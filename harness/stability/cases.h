@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/mesh.h"
-#include "core/ray.h"
+#include "accels/core/mesh.h"
+#include "accels/core/ray.h"
 
 namespace raybench {
 

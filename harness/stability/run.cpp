@@ -1,4 +1,4 @@
-#include "stability/run.h"
+#include "harness/stability/run.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <map>
 
-#include "accelerator.h"
-#include "accuracy.h"
-#include "trace.h"
+#include "accels/accelerator.h"
+#include "harness/accuracy.h"
+#include "harness/trace.h"
 
 namespace raybench {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "stability/cases.h"
+#include "harness/stability/cases.h"
 
 namespace raybench {
 

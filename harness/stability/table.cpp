@@ -1,12 +1,12 @@
-#include "stability/table.h"
+#include "harness/stability/table.h"
 
 #include <fmt/format.h>
 
 #include <iomanip>
 
-#include "accuracy.h"
-#include "atomic_file.h"
-#include "context.h"
+#include "datasets_gen/atomic_file.h"
+#include "harness/accuracy.h"
+#include "harness/context.h"
 
 namespace raybench {
 namespace {

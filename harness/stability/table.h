@@ -6,7 +6,7 @@
 #include <ostream>
 #include <string>
 
-#include "stability/run.h"
+#include "harness/stability/run.h"
 
 namespace raybench {
 

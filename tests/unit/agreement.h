@@ -13,7 +13,7 @@
 #include <span>
 #include <vector>
 
-#include "accelerator.h"
+#include "accels/accelerator.h"
 
 namespace raybench::testing {
 

@@ -6,10 +6,10 @@
 #include <iostream>
 #include <limits>
 
-#include "agreement.h"
-#include "generators/generator.h"
-#include "rays/ray_kinds.h"
-#include "spec.h"
+#include "accels/spec.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/rays/ray_kinds.h"
+#include "tests/unit/agreement.h"
 
 using namespace raybench;
 using namespace raybench::testing;

@@ -9,13 +9,13 @@
 #include <map>
 #include <string_view>
 
-#include "agreement.h"
-#include "bvh/bvh.h"
-#include "bvh/wide_bvh.h"
-#include "generators/generator.h"
-#include "leaves/leaf_triangles.h"
-#include "random.h"
-#include "spec.h"
+#include "accels/bvh/bvh.h"
+#include "accels/bvh/wide_bvh.h"
+#include "accels/leaves/leaf_triangles.h"
+#include "accels/spec.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/random.h"
+#include "tests/unit/agreement.h"
 
 using namespace raybench;
 using namespace raybench::testing;

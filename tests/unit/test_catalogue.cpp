@@ -4,7 +4,7 @@
 // closeness to the original surface.
 #include <gtest/gtest.h>
 
-#include "test_support.h"
+#include "tests/unit/test_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,8 +15,8 @@
 #include <tuple>
 #include <utility>
 
-#include "generators/generator.h"
-#include "simplify.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/simplify.h"
 
 namespace raybench {
 namespace {

@@ -8,9 +8,9 @@
 #include <set>
 #include <thread>
 
-#include "accelerator.h"
-#include "agreement.h"
-#include "spec.h"
+#include "accels/accelerator.h"
+#include "accels/spec.h"
+#include "tests/unit/agreement.h"
 
 namespace raybench {
 namespace {

@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "bench/counters.h"
-#include "bench/sweep.h"
-#include "generators/generator.h"
-#include "rays/ray_kinds.h"
-#include "spec.h"
-#include "stability/cases.h"
-#include "stability/table.h"
+#include "accels/spec.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/rays/ray_kinds.h"
+#include "harness/bench/counters.h"
+#include "harness/bench/sweep.h"
+#include "harness/stability/cases.h"
+#include "harness/stability/table.h"
 
 using namespace raybench;
 

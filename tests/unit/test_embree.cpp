@@ -13,10 +13,10 @@
 #include <thread>
 #include <tuple>
 
-#include "agreement.h"
-#include "accelerator.h"
-#include "external/embree_accel.h"
-#include "random.h"
+#include "accels/accelerator.h"
+#include "accels/external/embree_accel.h"
+#include "datasets_gen/random.h"
+#include "tests/unit/agreement.h"
 
 namespace raybench {
 namespace {

@@ -3,7 +3,7 @@
 // and the geometry of each ray kind.
 #include <gtest/gtest.h>
 
-#include "test_support.h"
+#include "tests/unit/test_support.h"
 
 #include <algorithm>
 
@@ -13,8 +13,8 @@
 #include <set>
 #include <utility>
 
-#include "generators/generator.h"
-#include "rays/ray_kinds.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/rays/ray_kinds.h"
 
 namespace raybench {
 namespace {

@@ -10,14 +10,14 @@
 #include <string>
 #include <vector>
 
-#include "accelerator.h"
-#include "agreement.h"
-#include "generators/generator.h"
-#include "grid/grid.h"
-#include "grid/triangle_box_overlap.h"
-#include "random.h"
-#include "spec.h"
-#include "traced.h"
+#include "accels/accelerator.h"
+#include "accels/grid/grid.h"
+#include "accels/grid/triangle_box_overlap.h"
+#include "accels/spec.h"
+#include "accels/traced.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/random.h"
+#include "tests/unit/agreement.h"
 
 namespace raybench {
 namespace {

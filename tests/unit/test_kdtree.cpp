@@ -8,12 +8,12 @@
 #include <cmath>
 #include <numeric>
 
-#include "agreement.h"
-#include "generators/generator.h"
-#include "kdtree/kdtree.h"
-#include "kdtree/median_of_medians.h"
-#include "random.h"
-#include "traced.h"
+#include "accels/kdtree/kdtree.h"
+#include "accels/kdtree/median_of_medians.h"
+#include "accels/traced.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/random.h"
+#include "tests/unit/agreement.h"
 
 using namespace raybench;
 using namespace raybench::testing;

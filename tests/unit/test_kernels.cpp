@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "kernels/kernel.h"
+#include "accels/kernels/kernel.h"
 
 using namespace raybench;
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "mesh_io.h"
+#include "datasets_gen/mesh_io.h"
 
 using namespace raybench;
 namespace fs = std::filesystem;

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "rays/ray_io.h"
+#include "datasets_gen/rays/ray_io.h"
 
 using namespace raybench;
 namespace fs = std::filesystem;

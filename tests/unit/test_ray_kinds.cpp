@@ -12,9 +12,9 @@
 #include <set>
 #include <utility>
 
-#include "accelerator.h"
-#include "generators/generator.h"
-#include "rays/ray_kinds.h"
+#include "accels/accelerator.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/rays/ray_kinds.h"
 
 namespace raybench {
 namespace {

@@ -11,8 +11,8 @@
 #include <stdexcept>
 #include <unistd.h>
 
-#include "generators/generator.h"
-#include "scene_cache.h"
+#include "datasets_gen/generators/generator.h"
+#include "datasets_gen/scene_cache.h"
 
 namespace raybench {
 namespace {

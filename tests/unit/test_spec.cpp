@@ -1,8 +1,8 @@
 // The spec-string parser: canonical forms and the clarity of its errors.
 #include <gtest/gtest.h>
 
-#include "accelerator.h"
-#include "spec.h"
+#include "accels/accelerator.h"
+#include "accels/spec.h"
 
 using namespace raybench;
 

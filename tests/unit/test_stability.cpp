@@ -8,8 +8,8 @@
 
 #include <set>
 
-#include "spec.h"
-#include "stability/run.h"
+#include "accels/spec.h"
+#include "harness/stability/run.h"
 
 namespace raybench {
 namespace {
@@ -19,10 +19,7 @@ const StabilityReport& small_report() {
     return report;
 }
 
-bool in_house(const std::string& configuration) {
-    const std::string name = parse_spec(configuration).name();
-    return name != "embree" && name != "cgal";
-}
+bool in_house(const std::string& configuration) { return info_of(parse_spec(configuration)).traits.in_house; }
 
 std::string kernel_of(const std::string& configuration) { return parse_spec(configuration).get("kernel"); }
 

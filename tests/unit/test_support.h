@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "core/mesh.h"
+#include "accels/core/mesh.h"
 
 namespace raybench::testing {
 

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <set>
 
-#include "bench/run.h"
-#include "bench/sweep.h"
+#include "harness/bench/run.h"
+#include "harness/bench/sweep.h"
 
 using namespace raybench;
 
@@ -37,7 +37,7 @@ protected:
 };
 
 const std::string good_run = R"([run]
-accels = ["brute", "bvh:split=median", "embree:quality=low"]
+accels = ["brute", "bvh:split=median", "kdtree:split=sah"]
 queries = ["closest", "any"]
 threads = [1, 2]
 repetitions = 2
@@ -70,7 +70,7 @@ TEST_F(SweepFile, ExpandsEveryCombinationWithStableNames) {
     // (3 + 1 sizes) x 3 accels x 2 queries x 2 thread counts
     ASSERT_EQ(cases.size(), 4u * 3 * 2 * 2);
     EXPECT_EQ(cases.front().name(), "sphere/100/random/brute/closest/1");
-    EXPECT_EQ(cases.back().name(), "flat/2000/camera/embree:quality=low/any/2");
+    EXPECT_EQ(cases.back().name(), "flat/2000/camera/kdtree:split=sah/any/2");
     std::set<std::string> names;
     for (const BenchCase& c : cases) names.insert(c.name());
     EXPECT_EQ(names.size(), cases.size());
@@ -87,11 +87,14 @@ simplify = [1, 0.5, 0.125]
     const auto cases = expand(sweep);
     ASSERT_EQ(cases.size(), 3u * 3 * 2 * 2);
     EXPECT_EQ(cases.front().name(), "coarse/1000/random/brute/closest/1");
-    EXPECT_EQ(cases.back().name(), "coarse@0.125/1000/random/embree:quality=low/any/2");
+    EXPECT_EQ(cases.back().name(), "coarse@0.125/1000/random/kdtree:split=sah/any/2");
     EXPECT_NE(error_of(good_run + "[[scene]]\nname = \"c\"\ngenerator = \"sphere\"\nsimplify = [0]\n"), "");
     EXPECT_NE(error_of(good_run + "[[scene]]\nname = \"c@1\"\ngenerator = \"sphere\"\n"), "");
 }
 
+// The engines are what this sweep's needs select between, and what the
+// shipped sweeps measure against: compiled only where they are.
+#if RAYBENCH_WITH_EMBREE && RAYBENCH_WITH_CGAL
 TEST_F(SweepFile, DeclaredNeedsSelectWhatCanMeetThem) {
     const std::string run = R"([run]
 accels = ["bvh:split=sah-binned", "bvh:split=sah-binned,kernel=wt", "kdtree:split=sah,kernel=wt64",
@@ -136,6 +139,7 @@ needs = { max_error = 1e-3 }
               std::string::npos);
     EXPECT_NE(error_of(run + scene + "needs = 3\n").find("'needs' must be a table"), std::string::npos);
 }
+#endif
 
 TEST_F(SweepFile, AScenesOwnAccelsReplaceTheRunsList) {
     const Sweep sweep = load_sweep(write(good_run + R"(
@@ -226,6 +230,7 @@ TEST_F(SweepFile, MissingFileIsAnError) {
     EXPECT_THROW(load_sweep((dir / "nope.toml").string()), SweepError);
 }
 
+#if RAYBENCH_WITH_EMBREE && RAYBENCH_WITH_CGAL
 TEST(ShippedSweeps, AllLoad) {
     for (const char* name : {"quick", "nightly", "full", "tradeoff"}) {
         const std::string path = std::string(RAYBENCH_SOURCE_DIR) + "/scripts/sweeps/" + name + ".toml";
@@ -233,5 +238,6 @@ TEST(ShippedSweeps, AllLoad) {
         EXPECT_FALSE(expand(load_sweep(path)).empty()) << path;
     }
 }
+#endif
 
 }  // namespace
