@@ -4,6 +4,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <time.h>
+
+#include <atomic>
 #include <chrono>
 #include <stdexcept>
 
@@ -17,8 +20,19 @@ namespace {
 // small enough that threads balance on incoherent rays.
 constexpr std::size_t batch_size = 1024;
 
+/// CPU time of the calling thread, in nanoseconds.
+std::int64_t thread_cpu_ns() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return std::int64_t(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+/// Traces rays [begin, end) and adds the CPU time it took this thread to
+/// `cpu_ns`: unlike wall time, it does not grow when other processes take
+/// the core (a busy machine), only when the work does.
 void trace_range(const Accelerator& accel, std::span<const Ray> rays, TraceResult& r, std::size_t begin,
-                 std::size_t end) {
+                 std::size_t end, std::atomic<std::int64_t>& cpu_ns) {
+    const std::int64_t cpu_start = thread_cpu_ns();
     const ScopedFlushDenormals ftz;
     for (std::size_t b = begin; b < end; b += batch_size) {
         const std::size_t n = std::min(batch_size, end - b);
@@ -27,6 +41,7 @@ void trace_range(const Accelerator& accel, std::span<const Ray> rays, TraceResul
         else
             accel.occluded(rays.subspan(b, n), std::span(r.occluded).subspan(b, n));
     }
+    cpu_ns.fetch_add(thread_cpu_ns() - cpu_start, std::memory_order_relaxed);
 }
 
 }  // namespace
@@ -50,18 +65,20 @@ void Tracer::trace(const Accelerator& accel, std::span<const Ray> rays, Query qu
         r.hits.clear();
     }
 
+    std::atomic<std::int64_t> cpu_ns = 0;
     const auto start = std::chrono::steady_clock::now();
     if (!arena_) {
-        trace_range(accel, rays, r, 0, rays.size());
+        trace_range(accel, rays, r, 0, rays.size(), cpu_ns);
     } else {
         arena_->execute([&] {
             tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), batch_size),
                               [&](const tbb::blocked_range<std::size_t>& range) {
-                                  trace_range(accel, rays, r, range.begin(), range.end());
+                                  trace_range(accel, rays, r, range.begin(), range.end(), cpu_ns);
                               });
         });
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.cpu_seconds = double(cpu_ns.load()) * 1e-9;
 }
 
 void write_hits(const TraceResult& result, const std::string& path) {

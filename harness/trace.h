@@ -19,7 +19,8 @@ struct TraceResult {
     Query query;
     std::vector<Hit> hits;
     std::vector<std::uint8_t> occluded;
-    double seconds = 0;  ///< wall time of the tracing alone
+    double seconds = 0;      ///< wall time of the tracing alone
+    double cpu_seconds = 0;  ///< CPU time of the tracing threads, summed over them
 };
 
 /// Traces batches of rays on a fixed number of threads. The thread pool (a

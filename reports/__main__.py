@@ -8,10 +8,10 @@ import argparse
 import math
 import sys
 
-from . import history
+from . import history, trial
 from .advise import Refused as AdviceRefused
 from .advise import Request, advise, render
-from .compare import Refused, compare_files
+from .compare import METRIC_CHOICES, Refused, Thresholds, compare_files, has_regression
 from .history import HistoryError
 from .html import build_report
 from .merge import merge_files
@@ -25,15 +25,19 @@ def cmd_build(args):
     return 0
 
 
+def thresholds(args) -> Thresholds:
+    return Thresholds(args.threshold, args.alpha, args.build_threshold, args.memory_threshold, args.prediction)
+
+
 def cmd_compare(args):
     try:
-        verdicts, text = compare_files(args.base, args.new, args.threshold, args.alpha, args.force,
-                                       warn=lambda m: print(m, file=sys.stderr))
+        verdicts, changes, text = compare_files(args.base, args.new, thresholds(args), args.metric, args.force,
+                                                warn=lambda m: print(m, file=sys.stderr))
     except Refused as e:
         print(f"reports compare: {e}", file=sys.stderr)
         return 2
     print(text)
-    return 1 if any(v.verdict == "regression" for v in verdicts) else 0
+    return 1 if has_regression(verdicts, changes) else 0
 
 
 def cmd_history(args):
@@ -41,9 +45,15 @@ def cmd_history(args):
         run_id = history.add(args.results, args.db)
         print(f"{args.results}: added to {args.db} as run {run_id}")
         return 0
-    regressed, text = history.check(args.results, args.db, args.window, args.threshold, args.alpha)
+    regressed, text = history.check(args.results, args.db, args.window, thresholds(args), args.metric)
     print(text)
     return 1 if regressed else 0
+
+
+def cmd_trial(args):
+    print(trial.run_trial(args.raybench, args.runs, args.window, thresholds(args),
+                          progress=lambda m: print(m, file=sys.stderr)))
+    return 0
 
 
 def cmd_table(args):
@@ -100,6 +110,7 @@ def number(low, high, low_open=False, high_open=False):
 
 
 fraction = number(0, 1, high_open=True)
+nonnegative = number(0, math.inf, high_open=True)
 
 
 def threads(text):
@@ -120,9 +131,21 @@ def parser():
     b.add_argument("--stability", help="JSON of `raybench stability --out`: adds stability.html")
     b.set_defaults(run=cmd_build)
 
-    def tests(sp):
-        sp.add_argument("--threshold", type=fraction, default=0.05, help="relative slowdown that counts (0.05)")
-        sp.add_argument("--alpha", type=fraction, default=0.05, help="significance level of the MWU test (0.05)")
+    def tests(sp, metric=True):
+        t = Thresholds()
+        if metric:
+            sp.add_argument("--metric", choices=METRIC_CHOICES, default="auto",
+                            help="what speed is judged on: wall, cpu (tracing threads' CPU time), ratio (to the "
+                                 "sweep's baseline traced interleaved), auto (ratio, else cpu, else wall: the default)")
+        sp.add_argument("--threshold", type=fraction, default=t.speed, help=f"relative slowdown that counts ({t.speed})")
+        sp.add_argument("--alpha", type=fraction, default=t.alpha, help=f"significance level of the MWU test ({t.alpha})")
+        sp.add_argument("--build-threshold", type=nonnegative, default=t.build,
+                        help=f"relative increase of build_seconds that counts ({t.build})")
+        sp.add_argument("--memory-threshold", type=nonnegative, default=t.memory,
+                        help=f"relative increase of memory_bytes that counts ({t.memory})")
+        sp.add_argument("--prediction", type=fraction, default=t.prediction,
+                        help="against a history of 3 or more runs: a change must also leave this one-sided "
+                             f"prediction interval of their medians ({t.prediction})")
 
     c = sub.add_parser("compare", help="compare two result files; exit 1 on a regression")
     c.add_argument("base")
@@ -135,9 +158,16 @@ def parser():
     h.add_argument("action", choices=["add", "check"])
     h.add_argument("results")
     h.add_argument("--db", required=True, help="SQLite file (created if missing)")
-    h.add_argument("--window", type=positive_int, default=5, help="earlier runs to compare with (check; 5)")
+    h.add_argument("--window", type=positive_int, default=10, help="earlier runs to compare with (check; 10)")
     tests(h)
     h.set_defaults(run=cmd_history)
+
+    tr = sub.add_parser("trial", help="measure how far this machine's verdicts can be trusted (real runs)")
+    tr.add_argument("--raybench", default="build/bin/raybench", help="the program (build/bin/raybench)")
+    tr.add_argument("--runs", type=positive_int, default=10, help="identical runs, as many costlier ones (10)")
+    tr.add_argument("--window", type=positive_int, default=10, help="earlier runs each is checked against (10)")
+    tests(tr, metric=False)  # the trial tries every metric
+    tr.set_defaults(run=cmd_trial)
 
     t = sub.add_parser("table", help="print the speed table: every structure as a ratio to a baseline (Markdown)")
     t.add_argument("results", nargs="+", help="result files of raybench bench")

@@ -10,8 +10,9 @@ import statistics
 from datetime import datetime
 from pathlib import Path
 
-from .compare import judge, markdown_table, power_note
-from .model import Catalogue, Results, compiled_commit, load_results, parse_name
+from .compare import (Thresholds, counter_changes, counter_table, has_regression, judge_benchmark, load_note,
+                      markdown_table, power_note, summary)
+from .model import AUTO, WRONG_ANSWERS, Catalogue, Results, compiled_commit, finite_number, load_results, parse_name
 from .page import e, page, save_figure, sortable_table
 from .plots.panels import figure_legend, group_by, panels
 from .style import Palette
@@ -38,6 +39,13 @@ CREATE TABLE IF NOT EXISTS measurements (
 CREATE INDEX IF NOT EXISTS runs_by_machine ON runs (machine_fingerprint, date);
 """
 
+# Counters of each repetition stored beside the columns above, as columns of
+# the same name; added to a database made before they existed (their old
+# rows hold NULL: those runs are judged on what they have).
+STORED_COUNTERS = ("trace_cpu_seconds", "baseline_ratio", "load_average", "steal_fraction", *WRONG_ANSWERS)
+COLUMNS = ("run_id", "benchmark", "repetition", "real_time_ms", "rays_per_second", "build_seconds", "memory_bytes",
+           "error_rate", *STORED_COUNTERS)
+
 
 class HistoryError(Exception):
     pass
@@ -47,6 +55,10 @@ def connect(db) -> sqlite3.Connection:
     try:
         conn = sqlite3.connect(db, isolation_level=None)  # transactions are explicit
         conn.executescript(SCHEMA)
+        have = {row[1] for row in conn.execute("PRAGMA table_info(measurements)")}
+        for column in STORED_COUNTERS:
+            if column not in have:
+                conn.execute(f"ALTER TABLE measurements ADD COLUMN {column} REAL")
     except sqlite3.DatabaseError as e:
         raise HistoryError(f"{db}: not a usable history database: {e}") from None
     return conn
@@ -77,13 +89,12 @@ def add(results_path, db) -> int:
                 (c["date"], c["machine_fingerprint"], c.get("cpu_model"), c.get("num_cpus"), c.get("memory_total"),
                  c.get("os"), compiled_commit(c), c.get("sweep_sha256"), Path(results_path).name, digest),
             ).lastrowid
+            insert = f"INSERT INTO measurements ({', '.join(COLUMNS)}) VALUES ({', '.join('?' * len(COLUMNS))})"
             for b in results.benchmarks:
-                for rep, (ms, counters) in enumerate(zip(b.real_time_ms, b.repetition_counters)):
-                    conn.execute(
-                        "INSERT INTO measurements VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                        (run_id, b.name, rep, ms, counters.get("rays_per_second"), counters.get("build_seconds"),
-                         counters.get("memory_bytes"), b.error_rate),
-                    )
+                for i, rep in enumerate(b.repetitions):
+                    conn.execute(insert, (run_id, b.name, i, rep["real_time_ms"], rep.get("rays_per_second"),
+                                          rep.get("build_seconds"), rep.get("memory_bytes"), b.error_rate,
+                                          *(finite_number(rep, k) for k in STORED_COUNTERS)))
             conn.execute("COMMIT")
         except BaseException:
             conn.execute("ROLLBACK")
@@ -99,27 +110,44 @@ def _runs(conn, machine):
                         "ORDER BY date, id", (machine,)).fetchall()
 
 
-def _times(conn, run_id) -> dict[str, list[float]]:
-    out: dict[str, list[float]] = {}
-    for name, ms in conn.execute("SELECT benchmark, real_time_ms FROM measurements WHERE run_id = ? "
-                                 "ORDER BY benchmark, repetition", (run_id,)):
-        out.setdefault(name, []).append(ms)
+def _repetitions(conn, run_id) -> dict[str, list[dict]]:
+    """{benchmark: its repetitions as {column: value}}, the keys the metrics
+    read (model.metric_value)."""
+    out: dict[str, list[dict]] = {}
+    cursor = conn.execute(f"SELECT {', '.join(COLUMNS)} FROM measurements WHERE run_id = ? "
+                          "ORDER BY benchmark, repetition", (run_id,))
+    for row in cursor:
+        rep = dict(zip(COLUMNS, row))
+        out.setdefault(rep["benchmark"], []).append(rep)
     return out
 
 
-def judge_against_window(name, new, window_times, threshold, alpha):
-    """new against earlier runs: the median of their medians, and the MWU
-    test over their repetitions pooled."""
-    earlier = [t[name] for t in window_times if name in t]
+def _medians(repetitions: list[dict]) -> dict:
+    """A run's counters for one benchmark, as the median over its repetitions."""
+    keys = {k for r in repetitions for k, v in r.items() if isinstance(v, (int, float))}
+    return {k: statistics.median(vs) for k in keys if (vs := [r[k] for r in repetitions if r.get(k) is not None])}
+
+
+def judge_against_window(name, new: list[dict], window: list[dict[str, list[dict]]], metric, t: Thresholds):
+    """A benchmark's repetitions against those of earlier runs (oldest
+    first): (speed verdict or None, counter changes); (None, []) when no
+    earlier run has it."""
+    earlier = [run[name] for run in window if name in run]
     if not earlier:
-        return None
-    pooled = [x for reps in earlier for x in reps]
-    return judge(name, pooled, new, threshold, alpha, base_ms=statistics.median(map(statistics.median, earlier)))
+        return None, []
+    return (judge_benchmark(name, earlier, new, metric, t),
+            counter_changes(name, [_medians(reps) for reps in earlier], _medians(new), t))
 
 
-def check(results_path, db, window=5, threshold=0.05, alpha=0.05):
+class NothingCompared(HistoryError):
+    """Earlier runs exist but share no benchmark with this one (exit 2)."""
+
+
+def check(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO):
     """Compares a result file (normally the newest run) with up to `window`
-    earlier runs on its machine. Returns (has regression, report text)."""
+    earlier runs on its machine. Returns (has regression, report text);
+    raises NothingCompared when there are earlier runs and no benchmark of
+    this one is among them."""
     results: Results = load_results(results_path)
     machine = results.context.get("machine_fingerprint")
     conn = connect(db)
@@ -130,24 +158,38 @@ def check(results_path, db, window=5, threshold=0.05, alpha=0.05):
         earlier = [r for r in _runs(conn, machine) if this is None or r[0] != this[0]]
         earlier = [r for r in earlier if (r[1], r[0]) < (date, this[0] if this else float("inf"))][-window:]
         if not earlier:
-            return False, f"No earlier run on machine {machine} in {db}: nothing to compare with."
-        window_times = [_times(conn, r[0]) for r in earlier]
+            return False, f"No earlier run on machine {machine} in {db}: nothing to compare with (a first run)."
+        window_reps = [_repetitions(conn, r[0]) for r in earlier]
     finally:
         conn.close()
-    verdicts = [v for b in results.benchmarks
-                if (v := judge_against_window(b.name, b.real_time_ms, window_times, threshold, alpha))]
+    verdicts, changes, matched, short = [], [], 0, 0
+    for b in results.benchmarks:
+        v, c = judge_against_window(b.name, b.repetitions, window_reps, metric, thresholds)
+        runs_with_it = sum(b.name in run for run in window_reps)
+        matched += runs_with_it > 0
+        short += 0 < runs_with_it < thresholds.history_runs
+        verdicts += [v] if v else []
+        changes += c
+    if not matched:
+        raise NothingCompared(f"{results_path}: none of its {len(results.benchmarks)} benchmarks is in the "
+                              f"{len(earlier)} earlier run(s) on machine {machine} in {db} (a renamed sweep?)")
     flagged = [v for v in verdicts if v.verdict != "same"]
     out = [f"{results_path} against {len(earlier)} earlier run(s) on machine {machine} "
-           f"({earlier[0][1]} .. {earlier[-1][1]}): {len(verdicts)} benchmarks compared."]
+           f"({earlier[0][1]} .. {earlier[-1][1]}): {len(verdicts)} benchmarks compared on speed "
+           f"(metric {metric}: {', '.join(sorted({v.metric for v in verdicts})) or 'none recorded'})."]
+    if short:
+        out.append(f"{short} benchmark(s) are in fewer than {thresholds.history_runs} earlier runs: their speed is not "
+                   "judged until the history shows its own run-to-run spread (wrong answers, build time and memory "
+                   "are).")
     if flagged:
         out.append(markdown_table(flagged, base_title="earlier", new_title="this run"))
-    note = power_note(verdicts, alpha)
-    if note:
-        out.append(note)
-    n_reg = sum(v.verdict == "regression" for v in verdicts)
-    out.append(f"{n_reg} regression(s), {len(flagged) - n_reg} improvement(s) "
-               f"(threshold {threshold:.0%}, alpha {alpha}).")
-    return n_reg > 0, "\n".join(out)
+    if changes:
+        out.append(counter_table(changes, base_title="earlier", new_title="this run"))
+    for note in (power_note(verdicts, thresholds.alpha), load_note(results.benchmarks)):
+        if note:
+            out.append(note)
+    out.append(summary(verdicts, changes, thresholds))
+    return has_regression(verdicts, changes), "\n".join(out)
 
 
 # --- the history page ---------------------------------------------------------
@@ -157,11 +199,11 @@ def _date(text):
     return datetime.fromisoformat(text)
 
 
-def machine_series(conn, machine, window=5, threshold=0.05, alpha=0.05):
+def machine_series(conn, machine, window=10, thresholds=Thresholds()):
     """{benchmark: [(date, median rays/s, is regression)]} over the machine's
     runs, each run judged against its own window of earlier runs."""
     runs = _runs(conn, machine)
-    times = [_times(conn, r[0]) for r in runs]
+    reps = [_repetitions(conn, r[0]) for r in runs]
     rps = {}
     for run_id, name, value in conn.execute(
             "SELECT m.run_id, m.benchmark, m.rays_per_second FROM measurements m JOIN runs r ON r.id = m.run_id "
@@ -169,11 +211,11 @@ def machine_series(conn, machine, window=5, threshold=0.05, alpha=0.05):
         rps.setdefault((run_id, name), []).append(value)
     out: dict[str, list] = {}
     for i, (run_id, date, _, _) in enumerate(runs):
-        for name, reps in times[i].items():
-            v = judge_against_window(name, reps, times[max(0, i - window):i], threshold, alpha)
+        for name, new in reps[i].items():
+            v, changes = judge_against_window(name, new, reps[max(0, i - window):i], AUTO, thresholds)
             if (run_id, name) in rps:
                 out.setdefault(name, []).append(
-                    (_date(date), statistics.median(rps[(run_id, name)]), v is not None and v.verdict == "regression"))
+                    (_date(date), statistics.median(rps[(run_id, name)]), has_regression([v] if v else [], changes)))
     return out
 
 
@@ -232,8 +274,10 @@ def history_page(db, folder: Path, described: Catalogue) -> str:
                 palette = Palette(described.families, {s: described.accelerator(s).family for s in specs})
                 fig = history_figure(series, palette)
                 save_figure(fig, folder, f"history-{i}")
-                body.append("<p class=\"caption\">Median rays per second per run; X marks a run slower than its "
-                            "5 earlier runs (median change over 5%, Mann-Whitney p &lt; 0.05).</p>"
+                body.append("<p class=\"caption\">Median rays per second per run; X marks a regression against its "
+                            "10 earlier runs, as <code>history check</code> finds them: slower by over 5% on the "
+                            "most noise-resistant metric recorded (Mann-Whitney p &lt; 0.05, beyond every earlier "
+                            "run's median), more wrong answers, or a slower build or larger structure.</p>"
                             f"<img src=\"history-{i}.png\" alt=\"history of machine {e(machine)}\">")
             body.append(sortable_table([("run", True), ("date", False), ("commit", False), ("sweep SHA-256 (start)", False),
                                         ("file", False)], runs, f"runs-{i}"))

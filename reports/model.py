@@ -59,6 +59,10 @@ def parse_name(text: str) -> Name | None:
 # other name, so a typo cannot read as "not measured".
 COUNTERS = {
     "rays_per_second": "rays traced per second of wall time of the traces",
+    "trace_cpu_seconds": "CPU time of the tracing threads per pass, summed over them (s)",
+    "baseline_ratio": "the baseline's wall time / this one's, passes interleaved on the same rays (>1: faster)",
+    "load_average": "the machine's 1-minute load average after the repetition",
+    "steal_fraction": "share of the machine's CPU time stolen by the hypervisor during the repetition",
     "rays": "rays in the scene's ray set",
     "triangles": "triangles of the mesh traced (of the simplified mesh for scene@ratio)",
     "threads": "tracing threads",
@@ -93,7 +97,7 @@ BOOKKEEPING = {
 TIME_UNIT_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
 
-def _number(counters: Mapping, key: str) -> float | None:
+def finite_number(counters: Mapping, key: str) -> float | None:
     v = counters.get(key)
     ok = isinstance(v, (int, float)) and not isinstance(v, bool) and not math.isnan(v)
     return float(v) if ok else None
@@ -102,7 +106,7 @@ def _number(counters: Mapping, key: str) -> float | None:
 def wrong_answers(counters: Mapping) -> float | int | None:
     """misses + false_hits + wrong_prim; None if one is missing. Also reads
     the results of the stability JSON, which count the same way."""
-    if any(_number(counters, k) is None for k in WRONG_ANSWERS):
+    if any(finite_number(counters, k) is None for k in WRONG_ANSWERS):
         return None
     return sum(counters[k] for k in WRONG_ANSWERS)  # integers stay integers
 
@@ -114,13 +118,65 @@ def error_rate(counters: Mapping) -> float | None:
     p99_hit_distance, which is already relative to the full mesh's diagonal
     (absent, as for the any-hit query, it counts 0). None where the rays or a
     wrong-answer counter is missing."""
-    wrong, rays = wrong_answers(counters), _number(counters, "rays")
+    wrong, rays = wrong_answers(counters), finite_number(counters, "rays")
     if wrong is None or not rays:
         return None
     rate = wrong / rays
-    if (_number(counters, "simplify") or 1.0) != 1.0:
-        rate = max(rate, _number(counters, "p99_hit_distance") or 0.0)
+    if (finite_number(counters, "simplify") or 1.0) != 1.0:
+        rate = max(rate, finite_number(counters, "p99_hit_distance") or 0.0)
     return rate
+
+
+# --- metrics: what a change in speed is judged on ----------------------------
+# Each is a cost per pass (larger is slower), read from one repetition: a
+# result entry's counters with its real time as "real_time_ms", or a history
+# row with the same keys.
+
+METRICS = {
+    "wall": "wall time per pass (ms): what a user waits for, and what a busy machine slows",
+    "cpu": "CPU time of the tracing threads per pass (ms, trace_cpu_seconds): grows with the work, not with "
+           "another process holding the core",
+    "ratio": "time per pass in units of the sweep's baseline traced interleaved with it (1 / baseline_ratio): "
+             "cancels whatever slows both",
+}
+# `auto`: the most noise-resistant metric a benchmark has: ratio, unless it
+# is the baseline itself (always 1) or has none; then cpu; then wall.
+# Measured on a shared 2-core VM with `python3 -m reports trial` (10 runs,
+# every other one beside a CPU-burning process, three trials): the run-to-run
+# spread of the benchmarks' medians was 3.0-4.6% for ratio, 6.9-15.4% for cpu
+# and 7.0-15.1% for wall. A busy machine slows the baseline with the
+# benchmark, and cancels out of the ratio.
+AUTO = "auto"
+
+
+def metric_value(repetition: Mapping, metric: str) -> float | None:
+    """One repetition's cost under `metric`; None where it was not recorded."""
+    if metric == "wall":
+        return finite_number(repetition, "real_time_ms")
+    if metric == "cpu":
+        cpu = finite_number(repetition, "trace_cpu_seconds")
+        return cpu * 1e3 if cpu else None
+    if metric == "ratio":
+        ratio = finite_number(repetition, "baseline_ratio")
+        return 1.0 / ratio if ratio else None
+    raise KeyError(f"unknown metric '{metric}', expected one of {', '.join(METRICS)}")
+
+
+def metric_samples(repetitions: Iterable[Mapping], metric: str) -> list[float] | None:
+    """Every repetition's cost, or None if one lacks it."""
+    values = [metric_value(r, metric) for r in repetitions]
+    return None if not values or None in values else values
+
+
+def resolve_metric(repetitions: list[Mapping], metric: str) -> str:
+    """`metric` itself, or for `auto` the first of ratio, cpu, wall that every
+    repetition has (a ratio that is 1 throughout is the baseline's own)."""
+    if metric != AUTO:
+        return metric
+    ratios = metric_samples(repetitions, "ratio")
+    if ratios and set(ratios) != {1.0}:
+        return "ratio"
+    return "cpu" if metric_samples(repetitions, "cpu") else "wall"
 
 
 # --- the baseline and the commit ----------------------------------------------
@@ -355,6 +411,13 @@ class Benchmark:
         return dict(kv.split("=", 1) for kv in tail.split(",") if "=" in kv)
 
     @property
+    def repetitions(self) -> list[dict]:
+        """Each repetition's counters with its real time as `real_time_ms`:
+        what the metrics read."""
+        reps = self.repetition_counters or (self.counters,) * len(self.real_time_ms)
+        return [{**c, "real_time_ms": ms} for ms, c in zip(self.real_time_ms, reps)]
+
+    @property
     def median_ms(self) -> float:
         return statistics.median(self.real_time_ms)
 
@@ -363,7 +426,7 @@ class Benchmark:
         not written or not finite."""
         if key not in COUNTERS:
             raise KeyError(f"'{key}' is not a counter of raybench results (reports/model.py, COUNTERS)")
-        return _number(self.counters, key)
+        return finite_number(self.counters, key)
 
     @property
     def triangles(self) -> float:

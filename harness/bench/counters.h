@@ -18,6 +18,10 @@ struct CounterInfo {
 
 namespace counter {
 inline constexpr CounterInfo rays_per_second{"rays_per_second", "rays/s", "rays x iterations / wall time of the traces"};
+inline constexpr CounterInfo trace_cpu_seconds{"trace_cpu_seconds", "s", "CPU time of the tracing threads per pass, summed over them"};
+inline constexpr CounterInfo baseline_ratio{"baseline_ratio", "×", "the baseline's wall time / this one's, passes interleaved on the same rays"};
+inline constexpr CounterInfo load_average{"load_average", "—", "the machine's 1-minute load average after the repetition"};
+inline constexpr CounterInfo steal_fraction{"steal_fraction", "—", "share of the machine's CPU time stolen by the hypervisor during the repetition"};
 inline constexpr CounterInfo rays{"rays", "rays", "rays in the scene's ray set"};
 inline constexpr CounterInfo triangles{"triangles", "triangles", "triangles of the mesh traced"};
 inline constexpr CounterInfo threads{"threads", "threads", "tracing threads"};
@@ -41,7 +45,8 @@ inline constexpr CounterInfo p99_hit_distance{"p99_hit_distance", "diagonals", "
 
 /// In DESIGN.md's order.
 inline constexpr CounterInfo counter_table[] = {
-    counter::rays_per_second, counter::rays,           counter::triangles,        counter::threads,
+    counter::rays_per_second, counter::trace_cpu_seconds, counter::baseline_ratio, counter::load_average,
+    counter::steal_fraction,  counter::rays,           counter::triangles,        counter::threads,
     counter::build_seconds,   counter::memory_bytes,   counter::structure_bytes,  counter::geometry_bytes,
     counter::bytes_per_triangle, counter::nodes_per_ray, counter::tris_per_ray,   counter::sah_cost,
     counter::misses,          counter::false_hits,     counter::wrong_prim,       counter::max_rel_t_error,

@@ -20,6 +20,7 @@
 #include "accels/core/fp_mode.h"
 #include "datasets_gen/generators/generator.h"
 #include "datasets_gen/rays/ray_kinds.h"
+#include "harness/bench/median.h"
 #include "harness/context.h"
 #include "harness/trace.h"
 
@@ -27,11 +28,6 @@ using namespace raybench;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
 
 /// Captures the real time per iteration of the one registered benchmark.
 class Capture : public benchmark::BenchmarkReporter {

@@ -1,7 +1,9 @@
 // A sweep, expanded, becomes one Google Benchmark entry per combination.
 // What is timed is only the tracing of the scene's rays (wall time, all
-// threads); the build is timed apart, over its own repetitions, and the
-// counting traversal and the accuracy check run outside the timed loop.
+// threads, and the tracing threads' CPU time beside it); the build is timed
+// apart, over its own repetitions, and the counting traversal, the accuracy
+// check and the sweep's baseline, traced between the timed passes, run
+// outside the timed loop.
 #include "harness/bench/run.h"
 
 #include <benchmark/benchmark.h>
@@ -29,6 +31,8 @@
 #include "harness/accuracy.h"
 #include "harness/bench/counters.h"
 #include "harness/bench/json_text.h"
+#include "harness/bench/median.h"
+#include "harness/bench/machine_load.h"
 #include "harness/bench/sweep.h"
 #include "harness/context.h"
 #include "harness/trace.h"
@@ -55,6 +59,7 @@ struct PreparedScene {
     std::vector<Ray> rays;
     std::vector<Hit> reference_hits;
     std::vector<std::uint8_t> reference_occluded;
+    std::unique_ptr<Accelerator> baseline;  ///< the sweep's baseline on `mesh`, made by the first case that needs it
 };
 
 std::string mesh_description(const SceneSpec& s, std::size_t tris) {
@@ -100,11 +105,6 @@ PreparedScene prepare(SceneCache& cache, const SceneSpec& s, std::size_t tris, d
     return p;
 }
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 std::string clock_text(double seconds) {
     const long s = long(seconds + 0.5);
@@ -135,6 +135,7 @@ private:
     /// Everything about the current case that is measured once.
     struct CaseState {
         std::unique_ptr<Accelerator> accel;
+        const Accelerator* baseline = nullptr;  ///< traced beside it; null without one, or for the baseline itself
         double build_seconds = 0;
         TraversalCounts counts;
         bool counted = false;
@@ -142,7 +143,7 @@ private:
         std::string error;
     };
 
-    const PreparedScene& scene_for(const BenchCase& c) {
+    PreparedScene& scene_for(const BenchCase& c) {
         const auto key = std::make_tuple(c.scene, c.tris, c.simplify);
         if (scene_key_ != key) {
             scene_.reset();  // free the old scene before making the new one
@@ -158,7 +159,7 @@ private:
         current_ = i;
         state_ = CaseState{};
         try {
-            const PreparedScene& s = scene_for(c);
+            PreparedScene& s = scene_for(c);
             std::vector<double> builds;
             for (int r = 0; r < sweep_.build_repetitions; ++r) {
                 state_.accel.reset();
@@ -166,6 +167,8 @@ private:
                 builds.push_back(state_.accel->stats().build_seconds);
             }
             state_.build_seconds = median(builds);
+            if (!sweep_.baseline.empty() && !s.baseline) s.baseline = make_accelerator(sweep_.baseline, s.mesh);
+            if (s.baseline && s.baseline->spec() != state_.accel->spec()) state_.baseline = s.baseline.get();
             state_.counted = state_.accel->count(s.rays, c.query, state_.counts);
             Tracer tracer(c.threads);
             const TraceResult r = tracer.trace(*state_.accel, s.rays, c.query);
@@ -189,14 +192,30 @@ private:
         const BenchCase& c = cases_[i];
         const PreparedScene& s = *scene_;
         Tracer tracer(c.threads);
-        TraceResult result;
-        double wall = 0;
+        TraceResult result, baseline_result;
+        double wall = 0, cpu = 0, baseline_wall = 0;
+        // The baseline traces the same rays on the same threads between the
+        // timed passes, before this benchmark on odd passes and after it on
+        // even ones (ABBA), so that neither always finds the warmer cache.
+        const auto trace_baseline = [&] {
+            st.PauseTiming();
+            tracer.trace(*state_.baseline, s.rays, c.query, baseline_result);
+            baseline_wall += baseline_result.seconds;
+            st.ResumeTiming();
+        };
+        const CpuTimes machine_start = CpuTimes::now();
+        std::size_t pass = 0;
         for (auto _ : st) {
+            const bool baseline_first = pass++ % 2 == 1;
+            if (state_.baseline && baseline_first) trace_baseline();
             tracer.trace(*state_.accel, s.rays, c.query, result);
+            if (state_.baseline && !baseline_first) trace_baseline();
             wall += result.seconds;
+            cpu += result.cpu_seconds;
             benchmark::DoNotOptimize(result.hits.data());
             benchmark::DoNotOptimize(result.occluded.data());
         }
+        const double steal = CpuTimes::now().steal_fraction_since(machine_start);
         const BuildStats& b = state_.accel->stats();
         const double tris = double(s.mesh.size());
         // From the wall time of the traces themselves: Google Benchmark's
@@ -204,6 +223,11 @@ private:
         // for multi-threaded traces and on a loaded machine.
         set_counter(st, counter::rays_per_second,
                     wall > 0 ? double(s.rays.size()) * double(st.iterations()) / wall : 0.0);
+        set_counter(st, counter::trace_cpu_seconds, st.iterations() > 0 ? cpu / double(st.iterations()) : 0.0);
+        if (state_.baseline) set_counter(st, counter::baseline_ratio, wall > 0 ? baseline_wall / wall : 0.0);
+        else if (s.baseline) set_counter(st, counter::baseline_ratio, 1.0);  // the baseline itself
+        set_counter(st, counter::load_average, load_average());
+        set_counter(st, counter::steal_fraction, steal);
         set_counter(st, counter::rays, double(s.rays.size()));
         set_counter(st, counter::triangles, tris);
         set_counter(st, counter::threads, c.threads);
@@ -321,6 +345,7 @@ int run_bench(const BenchOptions& o) {
     benchmark::AddCustomContext("sweep_sha256", sweep.sha256);
     benchmark::AddCustomContext("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count));
     benchmark::AddCustomContext("raybench_reference", reference_spec);
+    benchmark::AddCustomContext("raybench_baseline", sweep.baseline);
 
     // Google Benchmark writes its JSON to a temporary file beside the target;
     // only a finished run renames it into place.

@@ -116,15 +116,20 @@ const Info& find_in_registry(const Reporter& r, const toml::table& t, const char
     }
 }
 
-void check_specs(const Reporter& r, const toml::table& t, const std::vector<std::string>& specs) {
+void check_specs(const Reporter& r, const toml::table& t, const char* key, const std::vector<std::string>& specs) {
     for (const std::string& spec : specs) {
         try {
             parse_spec(spec);
         } catch (const SpecError& e) {
-            r.fail(r.where(t, "accels"), std::string("accels: ") + e.what());
+            r.fail(r.where(t, key), std::string(key) + ": " + e.what());
         }
     }
 }
+
+/// What every benchmark is timed against when the sweep names no baseline:
+/// Embree's default build, the engine users compare with (none in a build
+/// without Embree).
+std::string default_baseline() { return RAYBENCH_WITH_EMBREE ? "embree:quality=medium" : ""; }
 
 SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesystem::path& folder) {
     r.only_keys(t, sweep_keys().scene, "[[scene]]");
@@ -183,7 +188,7 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
     if (seed < 0) r.fail(r.where(t, "seed"), "'seed' must be non-negative");
     s.seed = std::uint64_t(seed);
     s.accels = r.list<std::string>(t, "accels", "a spec string", {});
-    check_specs(r, t, s.accels);
+    check_specs(r, t, "accels", s.accels);
     s.simplify = r.list<double>(t, "simplify", "a ratio in (0, 1]", {1.0});
     for (double ratio : s.simplify)
         if (!(ratio > 0 && ratio <= 1)) r.fail(r.where(t, "simplify"), "'simplify' ratios must be in (0, 1]");
@@ -215,7 +220,7 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
 const SweepKeys& sweep_keys() {
     static const SweepKeys keys = {
         {"run", "scene"},
-        {"accels", "queries", "threads", "repetitions", "build_repetitions", "min_time"},
+        {"accels", "baseline", "queries", "threads", "repetitions", "build_repetitions", "min_time"},
         {"name", "generator", "mesh", "tris", "set", "rays", "ray_set", "ray_count", "seed", "simplify", "needs",
          "accels"},
         {"query", "max_error", "rays"},
@@ -263,7 +268,9 @@ Sweep load_sweep(const std::string& path) {
     r.only_keys(*run, sweep_keys().run, "[run]");
     sweep.accels = r.list<std::string>(*run, "accels", "a spec string", {});
     if (sweep.accels.empty()) r.fail(run->source(), "[run] needs 'accels'");
-    check_specs(r, *run, sweep.accels);
+    check_specs(r, *run, "accels", sweep.accels);
+    sweep.baseline = r.get<std::string>(*run, "baseline", "a spec string (\"\": none)", default_baseline());
+    if (!sweep.baseline.empty()) check_specs(r, *run, "baseline", {sweep.baseline});
     sweep.queries.clear();
     for (const std::string& q : r.list<std::string>(*run, "queries", "\"closest\" or \"any\"", {"closest"})) {
         if (q != "closest" && q != "any")

@@ -57,6 +57,9 @@ struct Sweep {
     std::string path;
     std::string sha256;  ///< of the file's bytes, for the results' context
     std::vector<std::string> accels;
+    /// Traced interleaved with every benchmark on the same rays, so that its
+    /// `baseline_ratio` cancels what slows both (a busy machine); empty: none.
+    std::string baseline;
     std::vector<Query> queries = {Query::closest};
     std::vector<int> threads = {1};
     int repetitions = 5;

@@ -61,7 +61,7 @@ def test_check_flags_regression_on_same_machine_only(tmp_path):
     assert same.returncode == 0, same.stdout
     slow_file = nightly(tmp_path, 8, seed=8, factor=1.2, names={TARGET})
     history("add", slow_file, "--db", db)
-    slow = history("check", slow_file, "--db", db)
+    slow = history("check", slow_file, "--db", db, "--window", "5")
     assert slow.returncode == 1, slow.stdout
     flagged = [ln for ln in slow.stdout.splitlines() if "REGRESSION" in ln]
     assert len(flagged) == 1 and TARGET in flagged[0]

@@ -1,0 +1,114 @@
+"""Nightly verdicts from real `raybench bench` runs: two runs of the same
+build, one beside a CPU-burning process, give no regression with the default
+metric; work that really is costlier, measured under the same benchmark names
+(reports/trial.py), is flagged on every metric; wrong answers, build time and
+memory are each flagged; a run that matches nothing in the history is an
+error (exit 2)."""
+
+import json
+
+import pytest
+
+from reports.trial import NIGHTLY, RENAMED, bench, busy_bench, costlier_run, renamed_run
+from test_reports import reports_cli
+
+SLOWER = RENAMED["ball/20000/random/bvh:split=median/closest/1"]
+BIGGER = RENAMED["ball/20000/random/kdtree:split=sah/closest/1"]
+LESS_ACCURATE = RENAMED["edges/20000/edges/bvh:split=sah-binned/closest/1"]
+
+
+@pytest.fixture(scope="module")
+def runs(raybench_bin, tmp_path_factory):
+    """A history of identical runs, every other one beside a busy process,
+    one more busy one, and the costlier work."""
+    folder = tmp_path_factory.mktemp("runs")
+    cache = folder / "cache"
+    history = [(busy_bench if i % 2 else bench)(raybench_bin, folder, f"same-{i}", NIGHTLY, cache) for i in range(8)]
+    # A grid traces this scene about 5x slower than the SAH BVH: a slowdown
+    # that no metric's run-to-run spread on a shared machine can hide.
+    much = NIGHTLY.replace('accels = ["bvh:split=sah-binned", "bvh:split=median"]', 'accels = ["grid:res=8"]')
+    return {"history": history, "busy": busy_bench(raybench_bin, folder, "busy", NIGHTLY, cache),
+            "costlier": costlier_run(raybench_bin, folder, "costlier", cache),
+            "much-costlier": renamed_run(raybench_bin, folder, "much-costlier", much,
+                                         {"ball/20000/random/grid:res=8/closest/1": SLOWER}, cache)}
+
+
+def flagged(stdout):
+    return [line for line in stdout.splitlines() if "REGRESSION" in line]
+
+
+def cells(line):
+    return [c.strip() for c in line.split("|")][1:-1]
+
+
+def speed_rows(stdout):
+    """Flagged rows of the speed table: benchmark, metric, base, new, change, p, n, verdict."""
+    return [c for line in flagged(stdout) if len(c := cells(line)) == 8]
+
+
+def counter_rows(stdout):
+    """Flagged rows of the counter table: benchmark, counter, base, new, verdict."""
+    return [c for line in flagged(stdout) if len(c := cells(line)) == 5]
+
+
+@pytest.fixture(scope="module")
+def db(runs, tmp_path_factory):
+    path = tmp_path_factory.mktemp("db") / "history.sqlite"
+    for run in runs["history"]:
+        reports_cli("history", "add", run, "--db", path)
+    return path
+
+
+def test_a_busy_machine_is_no_regression(runs, db):
+    r = reports_cli("history", "check", runs["busy"], "--db", db, ok=False)
+    assert r.returncode == 0 and not flagged(r.stdout), r.stdout
+    assert "metric auto: ratio" in r.stdout  # judged on the interleaved ratio to Embree
+    busy = json.loads(runs["busy"].read_text())
+    loads = [e["load_average"] for e in busy["benchmarks"] if e["run_type"] == "iteration"]
+    assert min(loads) >= 0  # read from /proc/loadavg
+
+
+def test_costlier_tracing_is_flagged_against_the_history(runs, db):
+    r = reports_cli("history", "check", runs["costlier"], "--db", db, ok=False)
+    assert r.returncode == 1, r.stdout
+    assert [(row[0], row[1]) for row in speed_rows(r.stdout)] == [(SLOWER, "ratio")], r.stdout
+    assert float(speed_rows(r.stdout)[0][4].rstrip("%")) >= 10
+
+
+@pytest.mark.parametrize("metric", ["wall", "cpu", "ratio"])
+def test_much_costlier_tracing_is_flagged_on_every_metric(runs, db, metric):
+    r = reports_cli("history", "check", runs["much-costlier"], "--db", db, "--metric", metric, ok=False)
+    assert r.returncode == 1, r.stdout + r.stderr
+    speed = [row for row in speed_rows(r.stdout) if row[0] == SLOWER]
+    assert len(speed) == 1 and speed[0][1] == metric, r.stdout
+    assert float(speed[0][4].rstrip("%")) >= 10, speed[0]
+
+
+def test_wrong_answers_build_time_and_memory_are_each_flagged(runs, db):
+    for r in (reports_cli("compare", runs["history"][0], runs["costlier"], ok=False),
+              reports_cli("history", "check", runs["costlier"], "--db", db, ok=False)):
+        assert r.returncode == 1
+        rows = {(row[0], row[1]) for row in counter_rows(r.stdout)}
+        assert (LESS_ACCURATE, "wrong_prim") in rows, r.stdout
+        assert (LESS_ACCURATE, "false_hits") in rows, r.stdout
+        assert (BIGGER, "build_seconds") in rows, r.stdout
+        assert (BIGGER, "memory_bytes") in rows, r.stdout
+
+
+def test_a_short_history_judges_no_speed(runs, tmp_path):
+    path = tmp_path / "short.sqlite"
+    reports_cli("history", "add", runs["history"][0], "--db", path)
+    r = reports_cli("history", "check", runs["costlier"], "--db", path, ok=False)
+    assert not speed_rows(r.stdout) and "fewer than 3 earlier runs" in r.stdout, r.stdout
+    assert r.returncode == 1 and counter_rows(r.stdout)  # the exact counters are judged from the first run
+
+
+def test_a_run_that_matches_nothing_exits_2(runs, db, tmp_path):
+    stranger = tmp_path / "stranger.json"
+    data = json.loads(runs["history"][0].read_text())
+    for entry in data["benchmarks"]:
+        entry["name"], entry["run_name"] = "other" + entry["name"], "other" + entry["run_name"]
+    data["context"]["date"] = "2099-01-01T00:00:00+00:00"
+    stranger.write_text(json.dumps(data))
+    r = reports_cli("history", "check", stranger, "--db", db, ok=False)
+    assert r.returncode == 2 and "none of its" in r.stderr, r.stdout + r.stderr
