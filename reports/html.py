@@ -5,9 +5,13 @@ opens from disk: no server, no external resources."""
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import shutil
+import sys
 import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from . import plots
@@ -26,7 +30,7 @@ CONTEXT_KEYS = [
     ("raybench_cxx_flags", "C++ flags"), ("raybench_build_type", "build type"), ("raybench_isa", "raybench ISA"),
     ("embree_version", "Embree"), ("embree_isa", "Embree ISA (native)"), ("cgal_version", "CGAL"), ("openmesh_version", "OpenMesh"),
     ("sweep_file", "sweep file"), ("sweep_sha256", "sweep SHA-256"), ("shard", "shard"),
-    ("raybench_reference", "accuracy reference"),
+    ("raybench_reference", "accuracy reference"), ("raybench_baseline", "baseline (baseline_ratio)"),
 ]
 
 
@@ -68,18 +72,44 @@ def benchmark_row(b):
             b.counter("sah_cost"), b.error_rate, b.counter("max_rel_t_error"), b.counter("p99_rel_t_error")]
 
 
-def plot_sections(benchmarks, palette, folder):
-    sections = []
-    for p in plots.ALL:
-        fig = p.make(benchmarks, palette)
-        if fig is None:
-            content = f"<p class=\"note\">Not in these results. Provided by {e(p.provided_by)}.</p>"
-        else:
-            save_figure(fig, folder, p.id)
-            content = (f"<p class=\"caption\">{e(p.caption_for(benchmarks))}</p>"
-                       f"<img src=\"{p.id}.png\" alt=\"{e(p.title)}\"> <a href=\"{p.id}.json\">data</a>")
-        sections.append((p.id, p.title, content))
-    return sections
+# What the plot workers draw from: set before they are forked, so each
+# inherits the parsed results instead of receiving them pickled.
+_DRAWING = None
+
+
+def _draw(index):
+    """Draws and saves plots.ALL[index] (in a worker); its section's content."""
+    benchmarks, palette, folder = _DRAWING
+    p = plots.ALL[index]
+    fig = p.make(benchmarks, palette)
+    if fig is None:
+        return f"<p class=\"note\">Not in these results. Provided by {e(p.provided_by)}.</p>"
+    save_figure(fig, folder, p.id)
+    return (f"<p class=\"caption\">{e(p.caption_for(benchmarks))}</p>"
+            f"<img src=\"{p.id}.png\" alt=\"{e(p.title)}\"> <a href=\"{p.id}.json\">data</a>")
+
+
+def plot_sections(benchmarks, palette, folder, progress=lambda m: print(m, file=sys.stderr)):
+    """Every plot's section, drawn in parallel on every core (matplotlib's
+    drawing is single-threaded, and a nightly's figures take a minute on one
+    core), with progress on stderr."""
+    global _DRAWING
+    _DRAWING = (benchmarks, palette, folder)
+    start, content = time.monotonic(), {}
+    try:
+        workers = min(len(plots.ALL), os.cpu_count() or 1)
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
+            # Last first: the page's last plots (total time over N rays, the
+            # speed-accuracy front) are its costliest to draw, so the pool
+            # finishes them while the cheap ones fill the other cores.
+            futures = {pool.submit(_draw, i): i for i in reversed(range(len(plots.ALL)))}
+            for done, future in enumerate(as_completed(futures), 1):
+                content[futures[future]] = future.result()
+                progress(f"[reports] {done}/{len(plots.ALL)} plots ({plots.ALL[futures[future]].id}), "
+                         f"{time.monotonic() - start:.1f} s")
+    finally:
+        _DRAWING = None
+    return [(p.id, p.title, content[i]) for i, p in enumerate(plots.ALL)]
 
 
 def family_key(palette, families):

@@ -8,6 +8,8 @@ import html
 import json
 from pathlib import Path
 
+from matplotlib.ticker import LogLocator
+
 from .plots.panels import series
 
 STYLE = """
@@ -73,7 +75,19 @@ def sortable_table(columns, rows, table_id):
             f"<tbody>{''.join(body)}</tbody></table></div>")
 
 
+def thin_log_ticks(fig):
+    """Minor ticks of every log axis at 2 and 5 of each decade, not at all of
+    2..9: a figure's drawing time grows with its ticks (each a tick line, a
+    grid line and a label to measure), and eight per decade over a range of
+    nine decades made one figure take ten seconds."""
+    for ax in fig.axes:
+        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+            if scale == "log" and axis.get_transform().base == 10:
+                axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+
+
 def save_figure(fig, folder: Path, stem: str):
     """The PNG and, beside it, the series it shows (for scripts and tests)."""
+    thin_log_ticks(fig)
     fig.savefig(folder / f"{stem}.png", dpi=90)
     (folder / f"{stem}.json").write_text(json.dumps({"panels": series(fig)}, indent=1, allow_nan=True))
