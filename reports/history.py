@@ -7,6 +7,7 @@ from __future__ import annotations
 import hashlib
 import sqlite3
 import statistics
+from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
@@ -143,11 +144,30 @@ class NothingCompared(HistoryError):
     """Earlier runs exist but share no benchmark with this one (exit 2)."""
 
 
-def check(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO):
-    """Compares a result file (normally the newest run) with up to `window`
-    earlier runs on its machine. Returns (has regression, report text);
-    raises NothingCompared when there are earlier runs and no benchmark of
-    this one is among them."""
+@dataclass
+class Check:
+    """A run judged against its history (`check_run`)."""
+
+    results: Results
+    earlier: list  # the earlier runs compared with: (id, date, commit, file name), oldest first
+    verdicts: list  # speed verdicts
+    changes: list  # counter changes
+    short: int  # benchmarks in too few earlier runs for a speed verdict
+
+    @property
+    def flagged(self):
+        return [v for v in self.verdicts if v.verdict != "same"]
+
+    @property
+    def regressed(self) -> bool:
+        return has_regression(self.verdicts, self.changes)
+
+
+def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO) -> Check:
+    """Judges a result file (normally the newest run) against up to `window`
+    earlier runs on its machine (none: a Check with no earlier runs); raises
+    NothingCompared when there are earlier runs and no benchmark of this one
+    is among them."""
     results: Results = load_results(results_path)
     machine = results.context.get("machine_fingerprint")
     conn = connect(db)
@@ -157,39 +177,48 @@ def check(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO):
         date = this[1] if this else results.context.get("date", "")
         earlier = [r for r in _runs(conn, machine) if this is None or r[0] != this[0]]
         earlier = [r for r in earlier if (r[1], r[0]) < (date, this[0] if this else float("inf"))][-window:]
-        if not earlier:
-            return False, f"No earlier run on machine {machine} in {db}: nothing to compare with (a first run)."
         window_reps = [_repetitions(conn, r[0]) for r in earlier]
     finally:
         conn.close()
-    verdicts, changes, matched, short = [], [], 0, 0
+    check = Check(results, earlier, [], [], 0)
+    if not earlier:
+        return check
+    matched = 0
     for b in results.benchmarks:
         v, c = judge_against_window(b.name, b.repetitions, window_reps, metric, thresholds)
         runs_with_it = sum(b.name in run for run in window_reps)
         matched += runs_with_it > 0
-        short += 0 < runs_with_it < thresholds.history_runs
-        verdicts += [v] if v else []
-        changes += c
+        check.short += 0 < runs_with_it < thresholds.history_runs
+        check.verdicts += [v] if v else []
+        check.changes += c
     if not matched:
         raise NothingCompared(f"{results_path}: none of its {len(results.benchmarks)} benchmarks is in the "
                               f"{len(earlier)} earlier run(s) on machine {machine} in {db} (a renamed sweep?)")
-    flagged = [v for v in verdicts if v.verdict != "same"]
-    out = [f"{results_path} against {len(earlier)} earlier run(s) on machine {machine} "
-           f"({earlier[0][1]} .. {earlier[-1][1]}): {len(verdicts)} benchmarks compared on speed "
-           f"(metric {metric}: {', '.join(sorted({v.metric for v in verdicts})) or 'none recorded'})."]
-    if short:
-        out.append(f"{short} benchmark(s) are in fewer than {thresholds.history_runs} earlier runs: their speed is not "
-                   "judged until the history shows its own run-to-run spread (wrong answers, build time and memory "
-                   "are).")
-    if flagged:
-        out.append(markdown_table(flagged, base_title="earlier", new_title="this run"))
-    if changes:
-        out.append(counter_table(changes, base_title="earlier", new_title="this run"))
-    for note in (power_note(verdicts, thresholds.alpha), load_note(results.benchmarks)):
+    return check
+
+
+def check(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO):
+    """`history check`: (has regression, report text)."""
+    c = check_run(results_path, db, window, thresholds, metric)
+    machine = c.results.context.get("machine_fingerprint")
+    if not c.earlier:
+        return False, f"No earlier run on machine {machine} in {db}: nothing to compare with (a first run)."
+    out = [f"{results_path} against {len(c.earlier)} earlier run(s) on machine {machine} "
+           f"({c.earlier[0][1]} .. {c.earlier[-1][1]}): {len(c.verdicts)} benchmarks compared on speed "
+           f"(metric {metric}: {', '.join(sorted({v.metric for v in c.verdicts})) or 'none recorded'})."]
+    if c.short:
+        out.append(f"{c.short} benchmark(s) are in fewer than {thresholds.history_runs} earlier runs: their speed is "
+                   "not judged until the history shows its own run-to-run spread (wrong answers, build time and "
+                   "memory are).")
+    if c.flagged:
+        out.append(markdown_table(c.flagged, base_title="earlier", new_title="this run"))
+    if c.changes:
+        out.append(counter_table(c.changes, base_title="earlier", new_title="this run"))
+    for note in (power_note(c.verdicts, thresholds.alpha), load_note(c.results.benchmarks)):
         if note:
             out.append(note)
-    out.append(summary(verdicts, changes, thresholds))
-    return has_regression(verdicts, changes), "\n".join(out)
+    out.append(summary(c.verdicts, c.changes, thresholds))
+    return c.regressed, "\n".join(out)
 
 
 # --- the history page ---------------------------------------------------------

@@ -15,7 +15,8 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from . import plots
-from .history import history_page
+from .compare import load_note
+from .history import NothingCompared, check_run, history_page
 from .model import Catalogue, load_all
 from .page import e, page, save_figure, sortable_table
 from .stability import write_stability_page
@@ -118,7 +119,40 @@ def family_key(palette, families):
                    for f in palette.families if f in families)
 
 
-def index_page(results, benchmarks, sections, palette, has_history, has_stability=False):
+def verdict_section(results, history_db) -> str:
+    """What a person must see first: the newest run judged against its
+    history (as `history check` judges it), and a busy machine."""
+    newest = max(results, key=lambda r: str(r.context.get("date", "")))
+    body = []
+    if (note := load_note(newest.benchmarks)):
+        body.append(f"<p class=\"warning\">{e(note)} Its timings are less certain than usual.</p>")
+    if history_db is not None:
+        try:
+            c = check_run(newest.path, history_db)
+        except NothingCompared as ex:
+            c, body = None, body + [f"<p class=\"warning\">{e(str(ex))}</p>"]
+        if c is not None and not c.earlier:
+            body.append("<p>No earlier run on this machine in the history: nothing to judge against yet.</p>")
+        elif c is not None:
+            regressions = [x for x in c.flagged + c.changes if x.verdict == "regression"]
+            improvements = [x for x in c.flagged + c.changes if x.verdict == "improvement"]
+            body.append(f"<p><strong>{len(regressions)} regression(s), {len(improvements)} improvement(s)</strong> "
+                        f"in {e(Path(newest.path).name)} against {len(c.earlier)} earlier run(s) on this machine "
+                        "(<a href=\"history.html\">history</a>).</p>")
+            rows = ([[v.verdict, v.name, v.metric, v.base, v.new, v.change * 100] for v in c.flagged]
+                    + [[x.verdict, x.name, x.counter, x.base, x.new, (x.new / x.base - 1) * 100 if x.base else None]
+                       for x in c.changes])
+            if rows:
+                body.append(sortable_table([("verdict", False), ("benchmark", False), ("metric or counter", False),
+                                            ("earlier median", True), ("this run", True), ("change (%)", True)],
+                                           rows, "verdicts"))
+            if c.short:
+                body.append(f"<p class=\"note\">{c.short} benchmark(s) are in fewer than 3 earlier runs: their speed "
+                            "is not judged yet.</p>")
+    return "<h2 id=\"verdict\">Regressions</h2>" + "".join(body) if body else ""
+
+
+def index_page(results, benchmarks, sections, palette, has_history, has_stability=False, verdict=""):
     nav = "".join(f"<a href=\"#{sid}\">{e(title)}</a>" for sid, title, _ in sections)
     nav += "<a href=\"#benchmarks\">All benchmarks</a>"
     if has_history:
@@ -130,6 +164,7 @@ def index_page(results, benchmarks, sections, palette, has_history, has_stabilit
         f"<p>{len(benchmarks)} benchmarks from {len(results)} result file{'s' if len(results) != 1 else ''}. "
         f"Colours: {family_key(palette, {b.family for b in benchmarks})}</p>",
         f"<nav>{nav}</nav>",
+        verdict,
         "<h2 id=\"context\">Run context</h2>", context_table(results),
     ]
     for sid, title, content in sections:
@@ -164,7 +199,8 @@ def build_report(result_paths, out, history_db=None, stability=None):
         if history_db is not None:
             (tmp / "history.html").write_text(history_page(history_db, tmp, described), encoding="utf-8")
         (tmp / "index.html").write_text(index_page(results, benchmarks, sections, palette, history_db is not None,
-                                                   stability is not None), encoding="utf-8")
+                                                   stability is not None, verdict_section(results, history_db)),
+                                        encoding="utf-8")
         os.chmod(tmp, 0o755)  # mkdtemp makes it private
         replace_dir(tmp, out)
     except BaseException:

@@ -25,6 +25,7 @@ th.sort[aria-sort=ascending]::after { content: " \\25B2"; } th.sort[aria-sort=de
 table.context th { background: #f4f4f4; width: 12em; }
 img { max-width: 100%; height: auto; border: 1px solid #eee; }
 .note { background: #fff8e1; border-left: 4px solid #f0b400; padding: 0.5em 1em; }
+.warning { background: #fdecea; border-left: 4px solid #d93025; padding: 0.5em 1em; }
 .caption { color: #555; margin: 0.3em 0 0.6em; }
 .swatch { display: inline-block; width: 0.9em; height: 0.9em; margin: 0 0.3em 0 1em; vertical-align: -0.1em; }
 .regression { color: #b00020; font-weight: bold; } .improvement { color: #1b7a1b; }

@@ -6,6 +6,7 @@ memory are each flagged; a run that matches nothing in the history is an
 error (exit 2)."""
 
 import json
+import shutil
 
 import pytest
 
@@ -112,3 +113,14 @@ def test_a_run_that_matches_nothing_exits_2(runs, db, tmp_path):
     stranger.write_text(json.dumps(data))
     r = reports_cli("history", "check", stranger, "--db", db, ok=False)
     assert r.returncode == 2 and "none of its" in r.stderr, r.stdout + r.stderr
+
+
+def test_the_report_opens_with_the_verdict(runs, db, tmp_path):
+    history = tmp_path / "history.sqlite"
+    shutil.copy(db, history)
+    reports_cli("history", "add", runs["costlier"], "--db", history)
+    reports_cli("build", runs["costlier"], "--history", history, "--out", tmp_path / "report")
+    page = (tmp_path / "report" / "index.html").read_text()
+    verdict = page[page.index('id="verdict"'):page.index('id="context"')]
+    assert "against 8 earlier run(s)" in verdict and 'href="history.html"' in verdict
+    assert SLOWER in verdict and LESS_ACCURATE in verdict and "wrong_prim" in verdict
