@@ -41,6 +41,7 @@ class Candidate:
     rays_per_second: float
     error: float  # model.error_rate; inf where the file has no accuracy counters
     cost_seconds: float  # build + rays / rays_per_second
+    cost_range: tuple[float, float]  # the lowest and highest cost over the repetitions
     verdict: str = ""  # "chosen", "runner-up: ...", or why it lost
 
 
@@ -58,11 +59,16 @@ def with_needs(request: Request, needs: Needs) -> Request:
     return replace(request, query=pick("query"), max_error=pick("max_error"), rays=pick("rays"))
 
 
+def _cost(build: float, rate: float, rays: float) -> float:
+    return build + rays / rate if rate > 0 else math.inf
+
+
 def _candidate(b: Benchmark, rays: float) -> Candidate:
     rate, build = b.counter("rays_per_second") or 0.0, b.counter("build_seconds") or 0.0
     error = b.error_rate
-    return Candidate(b, b.label or b.traits.canonical, b.simplify, build, rate,
-                     math.inf if error is None else error, build + rays / rate if rate > 0 else math.inf)
+    costs = [_cost(r.get("build_seconds") or build, r.get("rays_per_second") or 0.0, rays) for r in b.repetitions]
+    return Candidate(b, b.label or b.traits.canonical, b.simplify, build, rate, math.inf if error is None else error,
+                     _cost(build, rate, rays), (min(costs), max(costs)) if costs else (math.inf, math.inf))
 
 
 def _list(sizes):
@@ -127,9 +133,22 @@ def render(advice: Advice) -> str:
         use += f" on the mesh simplified to {best.simplify:.3g} (raybench simplify --ratio {best.simplify:.3g})"
     use += (f"  (build {best.build_seconds:.3g} s + {r.rays:.3g} rays at {best.rays_per_second / 1e6:.3g} Mrays/s"
             f" = {best.cost_seconds:.3g} s, error {best.error:.3g})")
+    lines_margin = []
+    runner_up = next((c for c in advice.ranked[1:] if c.verdict.startswith("runner-up")), None)
+    if runner_up is not None:
+        margin = runner_up.cost_seconds / best.cost_seconds - 1
+        overlap = runner_up.cost_range[0] <= best.cost_range[1]
+        lines_margin.append(
+            f"  margin over the runner-up {runner_up.spec}: {margin:+.1%}, "
+            + ("WITHIN the spread of their repetitions" if overlap else "beyond the spread of their repetitions")
+            + f" ({best.cost_range[0]:.3g}-{best.cost_range[1]:.3g} s against "
+              f"{runner_up.cost_range[0]:.3g}-{runner_up.cost_range[1]:.3g} s)"
+            + ("; another run may choose the runner-up" if overlap else
+               "; runs on a shared machine differ more than repetitions do, so confirm a small margin with a "
+               "second run" if margin < 0.1 else ""))
     width = max([len("configuration")] + [len(c.spec) for c in advice.ranked])
     lines = [f"Scene {r.scene}, {r.rays:.3g} rays per build, {r.query} hits, {r.threads} thread(s), "
-             f"error at most {r.max_error:.3g}:", use, "",
+             f"error at most {r.max_error:.3g}:", use, *lines_margin, "",
              f"{'configuration':<{width}} {'mesh':>6} {'build s':>10} {'Mrays/s':>10} {'total s':>10} {'error':>10}"
              "  verdict"]
     lines += [f"{c.spec:<{width}} {c.simplify:6.3g} {c.build_seconds:10.3g} {c.rays_per_second / 1e6:10.3g} "

@@ -197,3 +197,19 @@ def test_the_raybench_block_gives_needs_and_families(tmp_path):
     not_measured = [l.split()[0] for l in advise("--results", old, "--scene", "s").stdout.splitlines()
                     if "not measured" in l]
     assert not_measured == ["brute", "embree", "cgal"]
+
+
+def test_the_margin_is_judged_against_the_repetitions_spread(tmp_path):
+    def file(gap):
+        """Two configurations whose rates differ by `gap`, each repetition within 3% of its median."""
+        entries = [entry("s", spec, rate * noise, 0.0, rep=rep)
+                   for rep, noise in enumerate([1.0, 0.97, 1.03])
+                   for spec, rate in (("bvh:split=sah-binned", 1e7), ("bvh:split=median", 1e7 / (1 + gap)))]
+        return results_file(tmp_path, entries, name=f"gap{gap}.json")
+
+    close = advise("--results", file(0.02), "--scene", "s", "--rays", "1e6").stdout
+    margin = next(l for l in close.splitlines() if "margin over the runner-up" in l)
+    assert "+2.0%" in margin and "WITHIN the spread" in margin and "another run may choose" in margin
+    far = advise("--results", file(0.5), "--scene", "s", "--rays", "1e6").stdout
+    margin = next(l for l in far.splitlines() if "margin over the runner-up" in l)
+    assert "+50.0%" in margin and "beyond the spread" in margin
