@@ -45,7 +45,8 @@ def cmd_history(args):
         run_id = history.add(args.results, args.db)
         print(f"{args.results}: added to {args.db} as run {run_id}")
         return 0
-    regressed, text = history.check(args.results, args.db, args.window, thresholds(args), args.metric)
+    regressed, text = history.check(args.results, args.db, args.window, thresholds(args), args.metric,
+                                    suspects=args.suspects)
     print(text)
     return 1 if regressed else 0
 
@@ -159,6 +160,8 @@ def parser():
     h.add_argument("results")
     h.add_argument("--db", required=True, help="SQLite file (created if missing)")
     h.add_argument("--window", type=positive_int, default=10, help="earlier runs to compare with (check; 10)")
+    h.add_argument("--suspects", help="check: write here, as JSON, the regressions a re-run could refute (speed, "
+                                      "build time) and whether any other was found (scripts/nightly re-measures)")
     tests(h)
     h.set_defaults(run=cmd_history)
 

@@ -5,6 +5,8 @@ same machine."""
 from __future__ import annotations
 
 import hashlib
+import json
+import re
 import sqlite3
 import statistics
 from dataclasses import dataclass
@@ -13,7 +15,8 @@ from pathlib import Path
 
 from .compare import (Thresholds, counter_changes, counter_table, has_regression, judge_benchmark, load_note,
                       markdown_table, power_note, summary)
-from .model import AUTO, WRONG_ANSWERS, Catalogue, Results, compiled_commit, finite_number, load_results, parse_name
+from .model import (AUTO, WRONG_ANSWERS, Catalogue, Results, compiled_commit, finite_number, load_results, parse_name,
+                    write_atomically)
 from .page import e, page, save_figure, sortable_table
 from .plots.panels import figure_legend, group_by, panels
 from .style import Palette
@@ -197,9 +200,30 @@ def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO)
     return check
 
 
-def check(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO):
-    """`history check`: (has regression, report text)."""
+# The counters a re-run measures anew; the others are exact for an input.
+REMEASURABLE = ("build_seconds",)
+
+
+def write_suspects(c: Check, path):
+    """What scripts/nightly re-measures before it reports: the benchmarks with
+    a speed or build-time regression, and whether a regression a re-run
+    cannot refute (wrong answers, memory) was found as well."""
+    remeasure = sorted({v.name for v in c.flagged if v.verdict == "regression"}
+                       | {x.name for x in c.changes if x.verdict == "regression" and x.counter in REMEASURABLE})
+    exact = any(x.verdict == "regression" and x.counter not in REMEASURABLE for x in c.changes)
+    # `raybench bench --filter` takes an ECMAScript regular expression.
+    escape = lambda name: re.sub(r"([.^$|?*+()\[\]{}\\])", r"\\\1", name)
+    data = {"remeasure": remeasure, "filter": f"^({'|'.join(map(escape, remeasure))})$" if remeasure else "",
+            "other_regressions": exact}
+    write_atomically(path, json.dumps(data, indent=1) + "\n")
+
+
+def check(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO, suspects=None):
+    """`history check`: (has regression, report text); with `suspects` a
+    path, write_suspects there."""
     c = check_run(results_path, db, window, thresholds, metric)
+    if suspects:
+        write_suspects(c, suspects)
     machine = c.results.context.get("machine_fingerprint")
     if not c.earlier:
         return False, f"No earlier run on machine {machine} in {db}: nothing to compare with (a first run)."

@@ -7,11 +7,8 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import secrets
-from pathlib import Path
 
-from .model import BLOCK, ResultsError, check_disjoint, entry_name, read_result_file, results_from
+from .model import BLOCK, ResultsError, check_disjoint, entry_name, read_result_file, results_from, write_atomically
 
 
 def _context_text(data, key) -> str:
@@ -80,30 +77,6 @@ def _strict(value):
     if isinstance(value, list):
         return [_strict(v) for v in value]
     return value
-
-
-def write_atomically(path, text: str):
-    """Writes a temporary file beside `path` and renames it over it, so no
-    reader ever sees half a file and a failure leaves `path` as it was. A
-    path that exists and is not a regular file (/dev/null, a FIFO) is
-    written in place."""
-    path = Path(path)
-    if path.is_dir():
-        raise ResultsError(f"{path}: is a folder, not a file")
-    if path.exists() and not path.is_file():
-        path.write_text(text, encoding="utf-8")
-        return
-    temp = path.with_name(f"{path.name}.tmp{os.getpid()}.{secrets.token_hex(4)}")
-    try:
-        with open(temp, "x", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(temp, path)
-    except OSError as e:
-        temp.unlink(missing_ok=True)
-        raise ResultsError(f"{path}: cannot write ({e.strerror})") from None
-    except BaseException:
-        temp.unlink(missing_ok=True)
-        raise
 
 
 def merge_files(paths, out):

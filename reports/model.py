@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import secrets
 import statistics
 import sys
 from dataclasses import dataclass, field
@@ -562,3 +564,27 @@ def load_all(paths, warn=lambda m: print(m, file=sys.stderr)) -> tuple[list[Resu
                 continue
             benchmarks.append(b)
     return runs, benchmarks
+
+
+def write_atomically(path, text: str):
+    """Writes a temporary file beside `path` and renames it over it, so no
+    reader ever sees half a file and a failure leaves `path` as it was. A
+    path that exists and is not a regular file (/dev/null, a FIFO) is
+    written in place."""
+    path = Path(path)
+    if path.is_dir():
+        raise ResultsError(f"{path}: is a folder, not a file")
+    if path.exists() and not path.is_file():
+        path.write_text(text, encoding="utf-8")
+        return
+    temp = path.with_name(f"{path.name}.tmp{os.getpid()}.{secrets.token_hex(4)}")
+    try:
+        with open(temp, "x", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(temp, path)
+    except OSError as e:
+        temp.unlink(missing_ok=True)
+        raise ResultsError(f"{path}: cannot write ({e.strerror})") from None
+    except BaseException:
+        temp.unlink(missing_ok=True)
+        raise

@@ -6,11 +6,15 @@ memory are each flagged; a run that matches nothing in the history is an
 error (exit 2)."""
 
 import json
+import os
 import shutil
+import subprocess
+from pathlib import Path
 
 import pytest
 
 from reports.trial import NIGHTLY, RENAMED, bench, busy_bench, costlier_run, renamed_run
+from conftest import REPO
 from test_reports import reports_cli
 
 SLOWER = RENAMED["ball/20000/random/bvh:split=median/closest/1"]
@@ -124,3 +128,37 @@ def test_the_report_opens_with_the_verdict(runs, db, tmp_path):
     verdict = page[page.index('id="verdict"'):page.index('id="context"')]
     assert "against 8 earlier run(s)" in verdict and 'href="history.html"' in verdict
     assert SLOWER in verdict and LESS_ACCURATE in verdict and "wrong_prim" in verdict
+
+
+def nightly(tmp_path, db_runs, raybench_bin):
+    """scripts/nightly on the trial's sweep, over a history holding db_runs."""
+    out = tmp_path / "out"
+    (out / "nightly").mkdir(parents=True)
+    for run in db_runs:
+        reports_cli("history", "add", run, "--db", out / "history.sqlite")
+    (tmp_path / "nightly.toml").write_text(NIGHTLY)
+    env = {**os.environ, "RAYBENCH_SWEEP": str(tmp_path / "nightly.toml"), "RAYBENCH_OUT": str(out),
+           "RAYBENCH_BUILD_DIR": str(Path(raybench_bin).parents[1])}
+    r = subprocess.run(["bash", REPO / "scripts" / "nightly"], env=env, capture_output=True, text=True)
+    return r, out
+
+
+def test_the_nightly_passes_on_an_identical_history(runs, raybench_bin, tmp_path):
+    r, out = nightly(tmp_path, runs["history"][:4], raybench_bin)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "done: no regression" in r.stdout
+    page = (out / "report" / "index.html").read_text()
+    assert "0 regression(s)" in page and 'href="history.html"' in page
+
+
+def test_the_nightly_re_measures_a_suspect_and_reports_it_once_confirmed(runs, raybench_bin, tmp_path):
+    # A history in which the median BVH was as fast as the SAH one is now: the
+    # night's real median BVH is slower than all of it, and stays so when
+    # re-measured.
+    faster = [renamed_run(raybench_bin, tmp_path, f"faster-{i}", NIGHTLY.replace('"bvh:split=median"', '"bvh:split=sah-binned,leaf=3"'),
+                          {"ball/20000/random/bvh:split=sah-binned,leaf=3/closest/1": BIGGER}, tmp_path / "cache")
+              for i in range(3)]
+    r, out = nightly(tmp_path, faster, raybench_bin)
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert "re-measuring the suspects" in r.stdout and BIGGER.replace(".", "\\.") in r.stdout
+    assert list((out / "nightly").glob("*-rerun.json"))
