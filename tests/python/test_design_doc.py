@@ -150,3 +150,21 @@ def test_every_flag_of_every_command_is_documented(cli):
             section(heading)  # the command is documented, even without flags
         assert sorted(flags - listed) == [], f"raybench {command} has flags {DESIGN} does not list"
         assert sorted(listed - flags) == [], f"{DESIGN} lists flags raybench {command} does not have"
+
+
+def test_the_reports_counter_table_is_the_documented_one():
+    from reports.model import COUNTERS
+    assert sorted(COUNTERS) == sorted(first_column("### Counters")), "reports/model.py's COUNTERS against DESIGN.md"
+
+
+def test_every_flag_of_every_reports_command_is_documented():
+    import argparse
+
+    from reports.__main__ import parser
+    commands = next(a for a in parser()._actions if isinstance(a, argparse._SubParsersAction)).choices
+    assert {"build", "compare", "history", "trial", "advise", "merge", "table"} <= set(commands)
+    for name, sub in commands.items():
+        flags = {s for a in sub._actions for s in a.option_strings if s.startswith("--")} - {"--help"}
+        listed = {n for n in first_column(f"#### `python3 -m reports {name}`") if n.startswith("--")}
+        assert sorted(flags - listed) == [], f"python3 -m reports {name} has flags {DESIGN} does not list"
+        assert sorted(listed - flags) == [], f"{DESIGN} lists flags python3 -m reports {name} does not have"
