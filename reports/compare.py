@@ -26,7 +26,7 @@ METRIC_CHOICES = (AUTO, *METRICS)
 class Verdict:
     name: str
     metric: str  # the metric judged (auto resolved)
-    base: float  # the baseline's median
+    base: float  # the earlier side's median
     new: float
     n_base: int
     n_new: int
@@ -65,8 +65,8 @@ def smallest_p(n1: int, n2: int) -> float:
 def judge(name, metric, base, new, t: Thresholds, base_medians=None) -> Verdict | None:
     """base, new: the metric's values over the repetitions. base_medians (a
     history): each earlier run's median; with fewer than `t.history_runs`
-    of them there is no verdict (None). The baseline's median is then their
-    median, and a change counts only beyond all of them and outside the
+    of them there is no verdict (None). The earlier side's median is then
+    the median of theirs, and a change counts only beyond all of them and outside the
     one-sided `t.prediction` interval for a next run's median that they
     predict (Student's t with n - 1 degrees of freedom: mean + t * s *
     sqrt(1 + 1/n)), which is wide while the history is short. Runs differ

@@ -5,9 +5,14 @@ include(GoogleTest)
 function(raybench_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE raybench_harness GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-    PROPERTIES ENVIRONMENT "RAYBENCH_BIN=$<TARGET_FILE:raybench>")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
+  add_dependencies(raybench_unit_tests ${name})
 endfunction()
+
+# Every unit test executable, and nothing else: what the sanitizer build of
+# scripts/test compiles (the program itself is tested by pytest, on the
+# Release build).
+add_custom_target(raybench_unit_tests)
 
 raybench_test(test_kernels unit/test_kernels.cpp)
 raybench_test(test_spec unit/test_spec.cpp)

@@ -105,7 +105,6 @@ PreparedScene prepare(SceneCache& cache, const SceneSpec& s, std::size_t tris, d
     return p;
 }
 
-
 std::string clock_text(double seconds) {
     const long s = long(seconds + 0.5);
     char buf[32];

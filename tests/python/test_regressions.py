@@ -152,12 +152,14 @@ def test_the_nightly_passes_on_an_identical_history(runs, raybench_bin, tmp_path
 
 
 def test_the_nightly_re_measures_a_suspect_and_reports_it_once_confirmed(runs, raybench_bin, tmp_path):
-    # A history in which the median BVH was as fast as the SAH one is now: the
-    # night's real median BVH is slower than all of it, and stays so when
-    # re-measured.
-    faster = [renamed_run(raybench_bin, tmp_path, f"faster-{i}", NIGHTLY.replace('"bvh:split=median"', '"bvh:split=sah-binned,leaf=3"'),
-                          {"ball/20000/random/bvh:split=sah-binned,leaf=3/closest/1": BIGGER}, tmp_path / "cache")
-              for i in range(3)]
+    # A history in which the median BVH was as fast as an 8-wide SAH BVH: the
+    # night's real median BVH (about 2x slower) is slower than all of it, and
+    # stays so when re-measured. Five runs: the prediction interval of three
+    # (Student's t with 2 degrees of freedom) would be wider than that.
+    wide_as_median = NIGHTLY.replace('"bvh:split=median"', '"bvh:split=sah-binned,width=8"')
+    faster = [renamed_run(raybench_bin, tmp_path, f"faster-{i}", wide_as_median,
+                          {"ball/20000/random/bvh:split=sah-binned,width=8/closest/1": BIGGER}, tmp_path / "cache")
+              for i in range(5)]
     r, out = nightly(tmp_path, faster, raybench_bin)
     assert r.returncode == 1, r.stdout + r.stderr
     assert "re-measuring the suspects" in r.stdout and BIGGER.replace(".", "\\.") in r.stdout
