@@ -387,7 +387,7 @@ Declared scan_off(const FileContext& file, std::string_view text) {
         tok = LineScanner::tokens(line);
         const std::size_t n = lines.line_number();
         const auto corners = file.number<std::size_t>(tok[0], n);
-        if (tok.size() < corners + 1)
+        if (corners > tok.size() - 1)  // not `tok.size() < corners + 1`: a count of 2^64 - 1 would wrap
             file.fail_at(n, "face " + std::to_string(f) + " lists " + std::to_string(tok.size() - 1) + " of " +
                                 std::to_string(corners) + " corners");
         Polygon& face = d.polygons->emplace_back();
@@ -425,7 +425,10 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
         const auto tok = LineScanner::tokens(line);
         const std::size_t n = lines.line_number();
         if (tok[0] == "end_header") break;
-        if (tok[0] == "format" && tok.size() >= 2) {
+        if (tok[0] == "format") {
+            // PLY has one version; OpenMesh's reader never returns from some others.
+            if (tok.size() != 3 || tok[2] != "1.0")
+                file.fail_at(n, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
             format = tok[1];
         } else if (tok[0] == "element" && tok.size() >= 3) {
             elements.push_back({std::string(tok[1]), file.number<std::size_t>(tok[2], n), {}});

@@ -40,13 +40,25 @@ public:
     }
 };
 
-}  // namespace
+constexpr const char* usage = "usage: raybench_overhead [SPEC] [TRIS] [RAYS] [ROUNDS]";
 
-int main(int argc, char** argv) {
+/// A positive count given as the argument `what`.
+std::size_t positive(const char* text, const char* what) {
+    std::size_t value = 0, used = 0;
+    try {
+        value = std::stoul(text, &used);
+    } catch (const std::exception&) {
+    }
+    if (used == 0 || text[used] != '\0' || value == 0 || text[0] == '-')
+        throw std::invalid_argument(std::string(what) + " '" + text + "' is not a positive integer");
+    return value;
+}
+
+int measure(int argc, char** argv) {
     const std::string spec = argc > 1 ? argv[1] : "bvh:split=sah-binned";
-    const std::size_t tris = argc > 2 ? std::stoul(argv[2]) : 100000;
-    const std::size_t count = argc > 3 ? std::stoul(argv[3]) : 100000;
-    const int rounds = argc > 4 ? std::stoi(argv[4]) : 9;
+    const std::size_t tris = argc > 2 ? positive(argv[2], "TRIS") : 100000;
+    const std::size_t count = argc > 3 ? positive(argv[3], "RAYS") : 100000;
+    const int rounds = argc > 4 ? int(std::min<std::size_t>(positive(argv[4], "ROUNDS"), 1000)) : 9;
 
     const Mesh mesh = generate("sphere", tris, 1, {{"bumps", "0.05"}});
     const std::vector<Ray> rays = generate_rays("random", mesh, count, 1);
@@ -86,4 +98,19 @@ int main(int argc, char** argv) {
     std::printf("%-28s %12.3f %9.1f%%\n", "Google Benchmark + Tracer", g / 1e6, 100.0 * g / b);
     benchmark::Shutdown();
     return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc > 5 || (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h"))) {
+        std::printf("%s\n", usage);
+        return argc > 5 ? 1 : 0;
+    }
+    try {
+        return measure(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "raybench_overhead: error: %s\n%s\n", e.what(), usage);
+        return 1;
+    }
 }

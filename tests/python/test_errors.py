@@ -1,6 +1,8 @@
 """Bad input of any kind: exit code 1, one clear message on stderr naming
 what was wrong, and no output file created or touched (DESIGN.md)."""
 
+import subprocess
+
 import pytest
 
 TRIANGLES_OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n"
@@ -119,3 +121,13 @@ def test_output_to_a_fifo_is_written_in_place(cli, tmp_path):
     assert stat.S_ISFIFO(os.stat(fifo).st_mode)
     assert received and received[0].startswith("ray,hit,t,prim,u,v\n") and received[0].count("\n") == 11
     assert [p.name for p in tmp_path.iterdir() if ".tmp" in p.name] == []
+
+
+@pytest.mark.parametrize("args, named", [(["bvh", "12x"], "TRIS '12x'"), (["bvh", "100", "0"], "RAYS '0'"),
+                                         (["bvh:split=nope", "100", "100"], "'nope'")])
+def test_the_overhead_tool_names_a_bad_argument(raybench_bin, args, named):
+    overhead = raybench_bin.parent / "raybench_overhead"
+    r = subprocess.run([overhead, *args], capture_output=True, text=True)
+    assert r.returncode == 1 and named in r.stderr and "usage: raybench_overhead" in r.stderr, r.stderr
+    r = subprocess.run([overhead, "--help"], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.startswith("usage: raybench_overhead")

@@ -333,19 +333,23 @@ TEST(Embree, NegativeTminFindsHitsBehindTheOrigin) {
 }
 
 TEST(Embree, UntraceableRaysHitNothingAndLeaveTheirNeighboursAlone) {
+    // Also rays only Embree cannot trace: answered as misses, never an abort.
     const Scene& scene = scenes()[0];
     // 301 rays: crosses the 256-ray stream chunks and leaves a partial packet.
     std::vector<Ray> rays = random_rays(scene.mesh, 301, 5);
     std::set<std::size_t> broken;
     const float nan = NAN;
     for (std::size_t i = 0; i < rays.size(); i += 7) {
-        switch ((i / 7) % 6) {
+        switch ((i / 7) % 8) {
             case 0: rays[i].org.x = nan; break;
             case 1: rays[i].dir.y = INFINITY; break;
             case 2: rays[i].dir = {0, 0, 0}; break;
             case 3: rays[i].tmin = 2, rays[i].tmax = 1; break;
             case 4: rays[i].tmin = nan; break;
             case 5: rays[i].tmax = nan; break;
+            // Finite, but beyond what Embree's ray.valid() accepts (it would abort).
+            case 6: rays[i].org.z = 2e18f; break;
+            case 7: rays[i].dir.x = -3e18f; break;
         }
         broken.insert(i);
     }

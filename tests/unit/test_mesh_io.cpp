@@ -306,6 +306,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"range.ply", ply_ascii_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 7\n", {"line 14", "face 1", "vertex 7 of 3"}},
         BadFile{"range_bin.ply", binary_ply(tri, {{0, 1, 2}, {0, -2, 1}}, 2), {"face 1", "vertex -2 of 3"}},
         BadFile{"two.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", {"line 6", "face 0", "2 corners"}},
+        BadFile{"huge_corners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n18446744073709551615 0 1 2\n",
+                {"line 6", "face 0", "3 of 18446744073709551615 corners"}},
+        BadFile{"version.ply", "ply\nformat ascii x\nelement vertex 0\nend_header\n", {"line 2", "1.0"}},
+        BadFile{"huge_version.ply", "ply\nformat binary_little_endian 1e999999\nelement vertex 0\nend_header\n",
+                {"line 2", "1.0"}},
         BadFile{"two.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", {"line 3", "face 0", "2 corners"}},
         // Non-finite coordinates and ones Embree would ignore.
         BadFile{"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", {"line 2", "vertex 1", "non-finite"}},
