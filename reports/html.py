@@ -15,7 +15,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from . import plots
-from .compare import load_note
+from .compare import Thresholds, load_note
 from .history import NothingCompared, check_run, history_page
 from .model import Catalogue, load_all
 from .page import e, page, save_figure, sortable_table
@@ -147,8 +147,8 @@ def verdict_section(results, history_db) -> str:
                                             ("earlier median", True), ("this run", True), ("change (%)", True)],
                                            rows, "verdicts"))
             if c.short:
-                body.append(f"<p class=\"note\">{c.short} benchmark(s) are in fewer than 3 earlier runs: their speed "
-                            "is not judged yet.</p>")
+                body.append(f"<p class=\"note\">{c.short} benchmark(s) are in fewer than "
+                            f"{Thresholds().history_runs} earlier runs: their speed is not judged yet.</p>")
     return "<h2 id=\"verdict\">Regressions</h2>" + "".join(body) if body else ""
 
 

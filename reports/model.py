@@ -416,8 +416,7 @@ class Benchmark:
     def repetitions(self) -> list[dict]:
         """Each repetition's counters with its real time as `real_time_ms`:
         what the metrics read."""
-        reps = self.repetition_counters or (self.counters,) * len(self.real_time_ms)
-        return [{**c, "real_time_ms": ms} for ms, c in zip(self.real_time_ms, reps)]
+        return [{**c, "real_time_ms": ms} for ms, c in zip(self.real_time_ms, self.repetition_counters)]
 
     @property
     def median_ms(self) -> float:
