@@ -73,20 +73,20 @@ def test_a_busy_machine_is_no_regression(runs, db):
     assert min(loads) >= 0  # read from /proc/loadavg
 
 
-def test_costlier_tracing_is_flagged_against_the_history(runs, db):
-    r = reports_cli("history", "check", runs["costlier"], "--db", db, ok=False)
-    assert r.returncode == 1, r.stdout
-    assert [(row[0], row[1]) for row in speed_rows(r.stdout)] == [(SLOWER, "ratio")], r.stdout
-    assert float(speed_rows(r.stdout)[0][4].rstrip("%")) >= 10
-
-
-@pytest.mark.parametrize("metric", ["wall", "cpu", "ratio"])
+@pytest.mark.parametrize("metric", [None, "wall", "cpu", "ratio"])
 def test_much_costlier_tracing_is_flagged_on_every_metric(runs, db, metric):
-    r = reports_cli("history", "check", runs["much-costlier"], "--db", db, "--metric", metric, ok=False)
+    # The 25-35% slowdown of the costlier run is flagged in about nine runs
+    # of ten here (`python3 -m reports trial` measures that power); a test
+    # needs a slowdown no history's spread can hide. By default (None) it is
+    # judged on the ratio to Embree, and it is the only speed flag.
+    chosen = ("--metric", metric) if metric else ()
+    r = reports_cli("history", "check", runs["much-costlier"], "--db", db, *chosen, ok=False)
     assert r.returncode == 1, r.stdout + r.stderr
     speed = [row for row in speed_rows(r.stdout) if row[0] == SLOWER]
-    assert len(speed) == 1 and speed[0][1] == metric, r.stdout
+    assert len(speed) == 1 and speed[0][1] == (metric or "ratio"), r.stdout
     assert float(speed[0][4].rstrip("%")) >= 10, speed[0]
+    if metric is None:
+        assert [row[0] for row in speed_rows(r.stdout)] == [SLOWER], r.stdout
 
 
 def test_wrong_answers_build_time_and_memory_are_each_flagged(runs, db):
