@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "datasets_gen/atomic_file.h"
+#include "datasets_gen/excerpt.h"
 
 namespace raybench {
 namespace {
@@ -260,6 +261,13 @@ private:
     std::size_t line_ = 0;
 };
 
+/// A count a file's header declares, with the fewest bytes each item takes.
+struct DeclaredCount {
+    std::size_t count;
+    std::size_t min_bytes;
+    std::string what;
+};
+
 /// Errors about one file, each naming the file and where in it.
 class FileContext {
 public:
@@ -275,7 +283,7 @@ public:
         T value{};
         const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
         if (ec != std::errc() || end != token.data() + token.size() || token.empty())
-            fail_at(line, "'" + std::string(token) + "' is not " + (std::is_integral_v<T> ? "an integer" : "a number"));
+            fail_at(line, excerpt(token) + " is not " + (std::is_integral_v<T> ? "an integer" : "a number"));
         return value;
     }
 
@@ -285,6 +293,22 @@ public:
         for (std::size_t a = 0; a < 3; ++a)
             if (auto problem = coordinate_problem(number<double>(xyz[a], line)))
                 fail_at(line, "vertex " + std::to_string(v) + ": " + *problem);
+    }
+    /// Checks that what a binary header declares fits in the `bytes` after it,
+    /// so that no count allocates more than the file can hold.
+    void check_fits(std::size_t bytes, const std::vector<DeclaredCount>& counts, std::string_view format) const {
+        std::size_t left = bytes;
+        bool fits = true;
+        std::string declared;
+        for (const DeclaredCount& c : counts) {
+            declared += (declared.empty() ? "" : ", ") + std::to_string(c.count) + " " + std::string(c.what);
+            if (c.min_bytes == 0) continue;
+            if (c.count > left / c.min_bytes) fits = false;
+            else left -= c.count * c.min_bytes;
+        }
+        if (!fits)
+            fail("truncated or corrupt " + std::string(format) + " header: it declares " + declared + ", more than " +
+                 std::to_string(bytes) + " bytes of data can hold");
     }
     /// Checks a face's size and that each corner names one of `vertex_count` vertices.
     void check_face(const Polygon& face, std::size_t f, std::size_t vertex_count, std::size_t line) const {
@@ -348,7 +372,7 @@ Declared scan_off(const FileContext& file, std::string_view text) {
     lines.next(line, true);
     auto tok = LineScanner::tokens(line);
     if (tok[0].size() < 3 || tok[0].substr(tok[0].size() - 3) != "OFF")
-        file.fail_at(lines.line_number(), "expected an OFF header, found '" + std::string(tok[0]) + "'");
+        file.fail_at(lines.line_number(), "expected an OFF header, found " + excerpt(tok[0]));
     Declared d;
     if (tok.size() > 1 && tok[1] == "BINARY") {
         const std::string_view body = lines.rest();
@@ -360,6 +384,10 @@ Declared scan_off(const FileContext& file, std::string_view text) {
         };
         d.vertices = big_endian(0);
         d.faces = big_endian(4);
+        // Each vertex is 3 floats, each face at least its corner count and 3
+        // corners: counts that cannot fit are refused before OpenMesh reads
+        // (it would add vertices past the end until memory runs out).
+        file.check_fits(body.size() - 12, {{d.vertices, 12, "vertices"}, {d.faces, 16, "faces"}}, "binary OFF");
         return d;
     }
     std::string& clean = d.openmesh_text;
@@ -408,6 +436,17 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
     struct Property {
         std::string name;
         bool list = false;
+        std::size_t min_bytes = 0;  // in a binary body: a scalar's size, a list's count's size
+    };
+    // The scalar types of the PLY specification, with the sized aliases most writers use.
+    auto type_size = [&](std::string_view type, std::size_t line) -> std::size_t {
+        static const std::map<std::string_view, std::size_t> sizes = {
+            {"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},   {"short", 2},  {"ushort", 2},
+            {"int16", 2},  {"uint16", 2}, {"int", 4},     {"uint", 4},    {"float", 4},  {"int32", 4},
+            {"uint32", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+        const auto it = sizes.find(type);
+        if (it == sizes.end()) file.fail_at(line, "unknown PLY type " + excerpt(type));
+        return it->second;
     };
     struct Element {
         std::string name;
@@ -436,9 +475,10 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
             if (elements.empty()) file.fail_at(n, "property before any element");
             const bool list = tok[1] == "list";
             if (list && tok.size() < 5) file.fail_at(n, "a list property needs a count type, an item type and a name");
-            elements.back().properties.push_back({std::string(tok.back()), list});
+            if (list) type_size(tok[3], n);
+            elements.back().properties.push_back({std::string(tok.back()), list, type_size(tok[list ? 2 : 1], n)});
         } else if (tok[0] != "comment" && tok[0] != "obj_info") {
-            file.fail_at(n, "unexpected header line '" + std::string(line) + "'");
+            file.fail_at(n, "unexpected header line " + excerpt(line));
         }
     }
     Declared d;
@@ -448,7 +488,16 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
     }
     if (format != "ascii") {
         if (format != "binary_little_endian" && format != "binary_big_endian")
-            file.fail("unknown PLY format '" + format + "'");
+            file.fail("unknown PLY format " + excerpt(format));
+        std::vector<DeclaredCount> counts;
+        for (const Element& e : elements) {
+            std::size_t bytes = 0;
+            for (const Property& p : e.properties) bytes += p.min_bytes;
+            if (bytes == 0 && e.count > 0)
+                file.fail("element " + excerpt(e.name) + " declares " + std::to_string(e.count) + " items and no properties");
+            counts.push_back({e.count, bytes, excerpt(e.name) + " elements"});
+        }
+        file.check_fits(lines.rest().size(), counts, "binary PLY");
         return d;
     }
     d.polygons.emplace();

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "datasets_gen/atomic_file.h"
+#include "datasets_gen/excerpt.h"
 
 namespace raybench {
 namespace {
@@ -61,24 +62,23 @@ std::vector<Ray> read_rays(const std::string& path) {
         ++line_number;
         if (line.empty()) continue;  // a trailing newline, or a blank line
         split(line, fields);
-        const std::string where = "line " + std::to_string(line_number);
+        auto where = [&] { return "line " + std::to_string(line_number); };  // built only for a message
         if (width == 0) {
             width = header_columns(fields);
             if (width == 0)
-                fail(where + ": expected the header 'ox,oy,oz,dx,dy,dz' (optionally ',tmin,tmax'), found '" +
-                     std::string(line) + "'");
+                fail(where() + ": expected the header 'ox,oy,oz,dx,dy,dz' (optionally ',tmin,tmax'), found " + excerpt(line));
             continue;
         }
         if (fields.size() != width)
-            fail(where + ": " + std::to_string(fields.size()) + " fields, the header has " + std::to_string(width));
+            fail(where() + ": " + std::to_string(fields.size()) + " fields, the header has " + std::to_string(width));
         std::array<float, columns.size()> v{0, 0, 0, 0, 0, 0, 0, INFINITY};
         for (std::size_t c = 0; c < width; ++c) {
             std::string_view f = fields[c];
             if (f.size() > 1 && f[0] == '+') f.remove_prefix(1);  // from_chars refuses a '+'
             const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), v[c]);
-            const std::string cell = where + ", column " + std::string(columns[c]) + ": '" + std::string(fields[c]) + "'";
-            if (ec == std::errc::result_out_of_range) fail(cell + " is out of the range of a float");
-            if (ec != std::errc() || ptr != f.data() + f.size() || f.empty()) fail(cell + " is not a number");
+            auto cell = [&] { return where() + ", column " + std::string(columns[c]) + ": " + excerpt(fields[c]); };
+            if (ec == std::errc::result_out_of_range) fail(cell() + " is out of the range of a float");
+            if (ec != std::errc() || ptr != f.data() + f.size() || f.empty()) fail(cell() + " is not a number");
         }
         rays.push_back({{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, v[6], v[7]});
     }

@@ -267,12 +267,19 @@ TEST_P(BadMeshFile, IsAnErrorNamingTheFileAndTheElement) {
     ASSERT_FALSE(e.empty()) << bad.name << " was read without error";
     EXPECT_NE(e.find(bad.name), std::string::npos) << e;
     for (const std::string& part : bad.message) EXPECT_NE(e.find(part), std::string::npos) << e;
+    EXPECT_LT(e.size(), file.size() + 240) << "a one-line message, whatever the file holds";
 }
 
 const std::string ply_ascii_header =
     "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
     "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
 const std::vector<Vec3f> tri = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+
+std::string ply_binary_header(const std::string& vertices, const std::string& faces) {
+    return "ply\nformat binary_little_endian 1.0\nelement vertex " + vertices +
+           "\nproperty float x\nproperty float y\nproperty float z\nelement face " + faces +
+           "\nproperty list uchar int vertex_indices\nend_header\n";
+}
 
 INSTANTIATE_TEST_SUITE_P(
     Malformed, BadMeshFile,
@@ -312,6 +319,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"huge_version.ply", "ply\nformat binary_little_endian 1e999999\nelement vertex 0\nend_header\n",
                 {"line 2", "1.0"}},
         BadFile{"two.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", {"line 3", "face 0", "2 corners"}},
+        // Header counts more than the file can hold: refused before anything is allocated.
+        BadFile{"ascii_counts.off", "OFF BINARY\n100 196 0\n0 0 1\n", {"binary OFF", "825241632 vertices", "more than"}},
+        BadFile{"huge_faces.ply", ply_binary_header("3", "1000000000000") + std::string(36, '\0'),
+                {"binary PLY", "1000000000000 'face' elements", "more than 36 bytes"}},
+        BadFile{"huge_vertices.ply", ply_binary_header("1000000000000", "1") + std::string(49, '\0'),
+                {"binary PLY", "1000000000000 'vertex' elements"}},
+        BadFile{"no_properties.ply", "ply\nformat binary_little_endian 1.0\nelement junk 99999999999\nend_header\n",
+                {"'junk'", "no properties"}},
+        BadFile{"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty flaot x\nend_header\n0\n",
+                {"line 4", "unknown PLY type 'flaot'"}},
+        // What a message echoes of the file is short and printable.
+        BadFile{"long.obj", "v 0 0 " + std::string(100000, 'x') + "\n", {"line 1", "'xxxx", "...' (100000 bytes)"}},
+        BadFile{"junk.off", std::string("\x7f" "ELF\x02\x01\x01\n", 8), {"line 1", "'\\x7fELF\\x02\\x01\\x01'"}},
         // Non-finite coordinates and ones Embree would ignore.
         BadFile{"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", {"line 2", "vertex 1", "non-finite"}},
         BadFile{"inf.off", "OFF\n3 1 0\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", {"line 4", "vertex 1", "non-finite"}},

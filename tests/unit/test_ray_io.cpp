@@ -128,6 +128,7 @@ TEST_P(BadRayFile, IsAnErrorNamingFileLineAndColumn) {
     ASSERT_FALSE(e.empty()) << bad.name << " was read without error";
     EXPECT_NE(e.find(bad.name), std::string::npos) << e;
     for (const std::string& part : bad.message) EXPECT_NE(e.find(part), std::string::npos) << e;
+    EXPECT_LT(e.size(), path(bad.name).size() + 240) << "a one-line message, whatever the file holds";
 }
 
 const std::string header = "ox,oy,oz,dx,dy,dz\n";
@@ -146,7 +147,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"word.csv", header + "0,0,0,1,0,0\n0,0,0,1,0,0\n0,0,0,1,0,0\n0,0,0,1,abc,0\n", {"line 5", "column dy", "'abc'"}},
         BadFile{"tail.csv", "ox,oy,oz,dx,dy,dz,tmin,tmax\n0,0,0,1,0,0,0,1x\n", {"line 2", "column tmax", "'1x'"}},
         BadFile{"hole.csv", header + "0,,0,1,0,0\n", {"line 2", "column oy", "''"}},
-        BadFile{"range.csv", header + "1e39,0,0,1,0,0\n", {"line 2", "column ox", "'1e39'", "range"}}),
+        BadFile{"range.csv", header + "1e39,0,0,1,0,0\n", {"line 2", "column ox", "'1e39'", "range"}},
+        // What a message echoes of the file is short and printable.
+        BadFile{"token.csv", header + "0,0,0,1,0," + std::string(100000, '7') + "x\n",
+                {"line 2", "column dz", "'7777", "...' (100001 bytes)"}},
+        BadFile{"binary.csv", std::string("\x89PNG\r\n\x1a\n\0\0", 10), {"line 1", "'\\x89PNG'"}}),
     [](const ::testing::TestParamInfo<BadFile>& info) {
         std::string name = info.param.name;
         for (char& c : name)
