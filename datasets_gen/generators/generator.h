@@ -16,6 +16,10 @@ struct GeneratorError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// The largest --tris: soup has 3 vertices per triangle and indices are
+/// 32-bit; it also keeps a typo from exhausting memory.
+inline constexpr std::size_t max_tris = 100'000'000;
+
 /// What a generator is called with: the target triangle count, the seed and
 /// every parameter (defaults filled in, ranges checked).
 struct GeneratorRequest {

@@ -13,10 +13,6 @@
 namespace raybench {
 namespace {
 
-// Soup has 3 vertices per triangle and indices are 32-bit; this also keeps a
-// typo in --tris from exhausting memory.
-constexpr std::size_t max_tris = 100'000'000;
-
 const std::vector<GeneratorParam>& common_params() {
     static const std::vector<GeneratorParam> params = {
         {"scale", 1.0, 1e-6, 1e6, "uniform scale about the origin, applied first"},

@@ -27,13 +27,17 @@ struct RayKindInfo {
     std::vector<ParamInfo> params = {};  ///< every one a word from a fixed list
 };
 
+/// The largest --count: 3.2 GB of rays, and as much again of hits; it keeps
+/// a typo from exhausting memory.
+inline constexpr std::size_t max_rays = 100'000'000;
+
 const std::vector<RayKindInfo>& ray_kind_registry();
 
 /// The ray kind called `name`; throws RayKindError naming the known ones.
 const RayKindInfo& ray_kind_info(const std::string& name);
 
 /// Throws RayKindError for an unknown kind (listing the known ones), a zero
-/// count, a mesh the kind cannot serve (an empty mesh), an unknown key in
+/// count or one above max_rays, a mesh the kind cannot serve (an empty mesh), an unknown key in
 /// `params` (listing the valid ones) or a value the key does not allow.
 /// Deterministic: the same arguments give the same rays on every machine.
 std::vector<Ray> generate_rays(const std::string& kind, const Mesh& mesh, std::size_t count, std::uint64_t seed,

@@ -19,6 +19,9 @@ std::vector<Ray> generate_rays(const std::string& kind, const Mesh& mesh, std::s
     const ParamValues resolved =
         resolve_params<RayKindError>("ray kind '" + kind + "'", info.params, ParamValues(params.begin(), params.end()));
     if (count == 0) throw RayKindError("ray kind '" + kind + "': --count must be at least 1");
+    if (count > max_rays)
+        throw RayKindError("ray kind '" + kind + "': --count " + std::to_string(count) + " is more than " +
+                           std::to_string(max_rays));
     if (mesh.empty()) throw RayKindError("ray kind '" + kind + "': the mesh has no triangles");
     return info.make(mesh, count, seed, RayKindParams(resolved.begin(), resolved.end()));
 }

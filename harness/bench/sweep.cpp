@@ -149,7 +149,8 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
         s.tris = {0};
     } else {
         for (std::int64_t n : r.list<std::int64_t>(t, "tris", "a positive integer", {10000})) {
-            if (n <= 0) r.fail(r.where(t, "tris"), "'tris' must be positive");
+            if (n <= 0 || std::size_t(n) > max_tris)
+                r.fail(r.where(t, "tris"), "'tris' must be in [1, " + std::to_string(max_tris) + "]");
             s.tris.push_back(std::size_t(n));
         }
         if (const toml::node* set = t.get("set")) {
@@ -182,7 +183,8 @@ SceneSpec parse_scene(const Reporter& r, const toml::table& t, const std::filesy
         check_params(r, t, "ray kind", "rays", "ray_set", kind, s.ray_set);
     }
     const std::int64_t count = r.get<std::int64_t>(t, "ray_count", "a positive integer", std::int64_t(s.ray_count));
-    if (count <= 0) r.fail(r.where(t, "ray_count"), "'ray_count' must be positive");
+    if (count <= 0 || std::size_t(count) > max_rays)
+        r.fail(r.where(t, "ray_count"), "'ray_count' must be in [1, " + std::to_string(max_rays) + "]");
     s.ray_count = std::size_t(count);
     const std::int64_t seed = r.get<std::int64_t>(t, "seed", "a non-negative integer", 1);
     if (seed < 0) r.fail(r.where(t, "seed"), "'seed' must be non-negative");

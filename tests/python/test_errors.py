@@ -45,6 +45,9 @@ CASES = {
     "gen-bad-flag": ({}, "gen sphere --bogus --out {out}", "--bogus"),
     "rays-unknown-kind": ({}, "rays nosuch --mesh {dir}/ok.obj --count 10 --out {out}", "nosuch"),
     "rays-missing-mesh": ({}, "rays random --mesh {dir}/absent.obj --count 10 --out {out}", "absent.obj"),
+    # Refused at once, not after memory runs out.
+    "rays-too-many": ({}, "rays random --mesh {dir}/ok.obj --count 500000000 --out {out}",
+                      ("--count 500000000", "more than 100000000")),
 }
 
 
