@@ -3,7 +3,6 @@
 // triangles as in Lagae & Dutré 2008.
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <sstream>
 
 #include "accels/grid/grid_cells.h"
@@ -117,29 +116,61 @@ public:
         margin_ = std::ldexp(magnitude, -18) + std::ldexp(double(max_component(g.cell_size)), -16);
     }
 
-    /// Calls `f(cell)` for every cell `tri` goes into, in increasing order.
+    /// Calls `f(cell)` once for every cell `tri` goes into.
     template <class F>
     void for_each_cell(const Triangle& tri, F&& f) const {
         const AABB tb = tri.bounds();
-        std::uint32_t first[3], last[3];
+        CellRange range;
         int spanned = 0;  // axes along which the triangle covers several cells
         for (int a = 0; a < 3; ++a) {
-            first[a] = cell_of(tb.lo[a] - margin_, a);
-            last[a] = cell_of(tb.hi[a] + margin_, a);
-            spanned += last[a] > first[a];
+            range.first[a] = cell_of(tb.lo[a] - margin_, a);
+            range.last[a] = cell_of(tb.hi[a] + margin_, a);
+            spanned += range.last[a] > range.first[a];
         }
         // When the range is one cell thick along two axes, the (connected)
         // triangle meets every cell of the remaining column: the exact test
         // would accept them all.
-        const bool exact = insert_ == GridInsert::sat && spanned >= 2;
-        const Vec3d p0(tri.p0), p1(tri.p1), p2(tri.p2);
-        for (std::uint32_t z = first[2]; z <= last[2]; ++z)
-            for (std::uint32_t y = first[1]; y <= last[1]; ++y)
-                for (std::uint32_t x = first[0]; x <= last[0]; ++x)
-                    if (!exact || triangle_box_overlap(p0, p1, p2, cell_box(x, y, z))) f(g_.index(x, y, z));
+        if (insert_ == GridInsert::sat && spanned >= 2) {
+            visit_overlapped(Vec3d(tri.p0), Vec3d(tri.p1), Vec3d(tri.p2), range, f);
+            return;
+        }
+        for (std::uint32_t z = range.first[2]; z <= range.last[2]; ++z)
+            for (std::uint32_t y = range.first[1]; y <= range.last[1]; ++y)
+                for (std::uint32_t x = range.first[0]; x <= range.last[0]; ++x) f(g_.index(x, y, z));
     }
 
 private:
+    /// Cells first[a]..last[a] along each axis.
+    struct CellRange {
+        std::uint32_t first[3], last[3];
+    };
+
+    /// The cells of `range` the triangle overlaps, by halving the range
+    /// along its longest axis and dropping a half the triangle misses. A long thin triangle's bounding box holds far more
+    /// cells than it meets; testing each of them made the build quadratic.
+    /// A half is tested enlarged by a second margin, so that rounding in the
+    /// test on a bigger box can never drop a cell the per-cell test accepts.
+    template <class F>
+    void visit_overlapped(const Vec3d& p0, const Vec3d& p1, const Vec3d& p2, const CellRange& range, F& f) const {
+        int axis = 0;
+        for (int a = 1; a < 3; ++a)
+            if (range.last[a] - range.first[a] > range.last[axis] - range.first[axis]) axis = a;
+        if (range.first[axis] == range.last[axis]) {
+            const std::uint32_t x = range.first[0], y = range.first[1], z = range.first[2];
+            if (triangle_box_overlap(p0, p1, p2, cell_box(x, y, z))) f(g_.index(x, y, z));
+            return;
+        }
+        AABBT<double> box = range_box(range);
+        for (int a = 0; a < 3; ++a) box.lo[a] -= margin_, box.hi[a] += margin_;
+        if (!triangle_box_overlap(p0, p1, p2, box)) return;
+        const std::uint32_t middle = range.first[axis] + (range.last[axis] - range.first[axis]) / 2;
+        CellRange low = range, high = range;
+        low.last[axis] = middle;
+        high.first[axis] = middle + 1;
+        visit_overlapped(p0, p1, p2, low, f);
+        visit_overlapped(p0, p1, p2, high, f);
+    }
+
     /// The cell holding coordinate `c` along `axis`, clamped to the grid.
     std::uint32_t cell_of(double c, int axis) const {
         const double size = g_.cell_size[axis];
@@ -148,15 +179,18 @@ private:
         return std::uint32_t(std::clamp(k, 0.0, double(g_.cells[axis] - 1)));
     }
 
-    AABBT<double> cell_box(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
-        const std::uint32_t k[3] = {x, y, z};
+    /// The cells of `range` as one box, each side enlarged by the margin.
+    AABBT<double> range_box(const CellRange& range) const {
         AABBT<double> box;
         for (int a = 0; a < 3; ++a) {
             const double lo = double(g_.bounds.lo[a]), size = double(g_.cell_size[a]);
-            box.lo[a] = lo + k[a] * size - margin_;
-            box.hi[a] = lo + (k[a] + 1) * size + margin_;
+            box.lo[a] = lo + range.first[a] * size - margin_;
+            box.hi[a] = lo + (range.last[a] + 1) * size + margin_;
         }
         return box;
+    }
+    AABBT<double> cell_box(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
+        return range_box({{x, y, z}, {x, y, z}});
     }
 
     const GridLayout& g_;
@@ -181,10 +215,13 @@ GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
     g.offsets.assign(cells + 1, 0);
     std::uint64_t total = 0;
     for (std::uint32_t id : ids)
-        assign.for_each_cell(mesh.triangle(id), [&](std::uint32_t c) { ++g.offsets[c], ++total; });
-    if (total > std::numeric_limits<std::uint32_t>::max())
-        throw SpecError("grid: " + std::to_string(total) +
-                        " triangle references do not fit 32-bit cell offsets; use a smaller 'res' or 'lambda'");
+        assign.for_each_cell(mesh.triangle(id), [&](std::uint32_t c) {
+            ++g.offsets[c];
+            if (++total > max_grid_references)  // stops a quadratic count early
+                throw SpecError("grid: more than " + std::to_string(max_grid_references) + " triangle references (" +
+                                std::to_string(ids.size()) + " triangles in " + std::to_string(cells) +
+                                " cells); use a smaller 'res' or 'lambda', or another structure");
+        });
 
     // Prefix sum: offsets[c] becomes the end of cell c.
     std::uint32_t end = 0;

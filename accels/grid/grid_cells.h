@@ -39,6 +39,12 @@ GridParams grid_params(const Spec& spec);
 /// The most cells a grid may have: 2^28 offsets are 1 GiB already.
 inline constexpr std::uint64_t max_grid_cells = std::uint64_t(1) << 28;
 
+/// The most triangle references a grid may hold: 2^27 of them take 5 GiB (an
+/// index and a copy of the triangle each). A grid that would need more (many
+/// large or coincident triangles in fine cells) is refused as soon as its
+/// count passes this, instead of exhausting memory.
+inline constexpr std::uint64_t max_grid_references = std::uint64_t(1) << 27;
+
 /// Axis-aligned cells of equal size tiling `bounds`: cell (x, y, z) spans
 /// `bounds.lo + (x, y, z) * cell_size` to the next multiple. An axis of zero
 /// extent has one cell of zero size (and `inv_cell_size` 0 there, so every

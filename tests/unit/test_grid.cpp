@@ -272,6 +272,33 @@ TEST(GridCells, EveryOverlappingTriangleIsInItsCellsAndNoOther) {
     }
 }
 
+TEST(GridCells, LongThinTrianglesAcrossManyCellsAreInExactlyTheirCells) {
+    // A sliver's bounding box holds far more cells than it meets: the cells
+    // it is tested against are found by halving that box, and none may be lost.
+    for (const char* name : {"slivers", "fan"}) {
+        SCOPED_TRACE(name);
+        const Mesh mesh = generate(name, 120, 9, {});
+        const GridCells cells = build_grid_cells(mesh, GridParams{.res = 20, .insert = GridInsert::sat});
+        expect_cells_hold_every_overlapping_triangle(mesh, cells, true);
+    }
+}
+
+TEST(GridCells, MoreReferencesThanTheLimitIsAClearSpecErrorRaisedEarly) {
+    // Identical triangles in a fine grid: references grow as triangles x cells.
+    // With insert=bbox every triangle goes into all 4096 x 4096 cells of the
+    // flat grid, so the ninth passes the limit of 2^27.
+    const std::vector<Vec3f> corners = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    const Mesh mesh(corners, std::vector<TriangleIndices>(1000, TriangleIndices{0, 1, 2}));
+    try {
+        build_grid_cells(mesh, GridParams{.res = 4096, .insert = GridInsert::bbox});
+        FAIL() << "no error";
+    } catch (const SpecError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("more than 134217728 triangle references"), std::string::npos) << what;
+        EXPECT_NE(what.find("'res'"), std::string::npos) << what;
+    }
+}
+
 TEST(GridCells, SatNeverHoldsMoreReferencesThanBbox) {
     const Mesh mesh = generate("sphere", 5000, 2, {});
     const GridCells sat = build_grid_cells(mesh, GridParams{.res = 32, .insert = GridInsert::sat});
