@@ -76,7 +76,7 @@ def cmd_advise(args):
 def cmd_merge(args):
     """Every refusal exits 1, unusable input included (as `raybench merge` did)."""
     try:
-        merge_files(args.inputs, args.out)
+        merge_files(args.inputs, args.out, args.partial)
     except ResultsError as e:
         print(f"reports merge: {e}", file=sys.stderr)
         return 1
@@ -193,6 +193,8 @@ def parser():
     m = sub.add_parser("merge", help="join the result files of a sweep's shards")
     m.add_argument("inputs", nargs="+", metavar="RESULTS.json", help="the shards' result files")
     m.add_argument("--out", required=True, help="the merged result file (written atomically)")
+    m.add_argument("--partial", action="store_true",
+                   help="merge even when shards of the sweep are missing; the merged context's shard says which")
     m.set_defaults(run=cmd_merge)
     return p
 

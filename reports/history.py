@@ -6,9 +6,12 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import re
+import secrets
 import sqlite3
 import statistics
+from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
@@ -55,16 +58,30 @@ class HistoryError(Exception):
     pass
 
 
-def connect(db) -> sqlite3.Connection:
+# How long a command waits for another process's write (an add) to finish
+# before it gives up: an add takes well under a second.
+LOCK_TIMEOUT_S = 30
+
+
+@contextmanager
+def database_errors(db):
+    """SQLite's errors (a database locked past LOCK_TIMEOUT_S, a full disk, a
+    corrupt file) as a HistoryError naming the database: one line, exit 2."""
     try:
-        conn = sqlite3.connect(db, isolation_level=None)  # transactions are explicit
-        conn.executescript(SCHEMA)
-        have = {row[1] for row in conn.execute("PRAGMA table_info(measurements)")}
-        for column in STORED_COUNTERS:
-            if column not in have:
-                conn.execute(f"ALTER TABLE measurements ADD COLUMN {column} REAL")
-    except sqlite3.DatabaseError as e:
+        yield
+    except sqlite3.Error as e:
         raise HistoryError(f"{db}: not a usable history database: {e}") from None
+
+
+def connect(db) -> sqlite3.Connection:
+    """The database, its schema made or brought up to date; call it inside
+    database_errors."""
+    conn = sqlite3.connect(db, timeout=LOCK_TIMEOUT_S, isolation_level=None)  # transactions are explicit
+    conn.executescript(SCHEMA)
+    have = {row[1] for row in conn.execute("PRAGMA table_info(measurements)")}
+    for column in STORED_COUNTERS:
+        if column not in have:
+            conn.execute(f"ALTER TABLE measurements ADD COLUMN {column} REAL")
     return conn
 
 
@@ -73,39 +90,81 @@ def _sha256(path) -> str:
 
 
 def add(results_path, db) -> int:
-    """Adds one result file in one transaction: an interrupted add leaves the
-    database as it was. Returns the new run's id."""
+    """Adds one result file in one transaction: an interrupted or failed add
+    leaves the database as it was, and one that would create the database
+    leaves no file. Returns the new run's id."""
     results = load_results(results_path)
     c = results.context
     if not c.get("machine_fingerprint") or not c.get("date"):
         raise HistoryError(f"{results_path}: context has no machine_fingerprint or date; not a raybench result file")
     digest = _sha256(results_path)
-    conn = connect(db)
+    if not Path(db).exists():
+        run_id = _add_to_new(db, results_path, results, digest)
+        if run_id is not None:
+            return run_id
+    return _add_to(db, db, results_path, results, digest)
+
+
+def _add_to_new(db, results_path, results: Results, digest) -> int | None:
+    """add() to a database that does not exist yet: made in a temporary file
+    beside it and linked into place with the run in it, so that a failed add
+    leaves nothing behind. None when another add created `db` meanwhile (a
+    link never replaces a file): add to that one."""
+    db = Path(db)
+    temp = db.with_name(f"{db.name}.tmp{os.getpid()}.{secrets.token_hex(4)}")
     try:
-        known = conn.execute("SELECT id FROM runs WHERE file_sha256 = ?", (digest,)).fetchone()
-        if known:
-            raise HistoryError(f"{results_path}: already in {db} as run {known[0]}")
-        conn.execute("BEGIN IMMEDIATE")
+        run_id = _add_to(temp, db, results_path, results, digest)
         try:
-            run_id = conn.execute(
-                "INSERT INTO runs (date, machine_fingerprint, cpu_model, num_cpus, memory, os, git_commit, "
-                "sweep_sha256, file_name, file_sha256) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                (c["date"], c["machine_fingerprint"], c.get("cpu_model"), c.get("num_cpus"), c.get("memory_total"),
-                 c.get("os"), compiled_commit(c), c.get("sweep_sha256"), Path(results_path).name, digest),
-            ).lastrowid
-            insert = f"INSERT INTO measurements ({', '.join(COLUMNS)}) VALUES ({', '.join('?' * len(COLUMNS))})"
-            for b in results.benchmarks:
-                for i, rep in enumerate(b.repetitions):
-                    conn.execute(insert, (run_id, b.name, i, rep["real_time_ms"], rep.get("rays_per_second"),
-                                          rep.get("build_seconds"), rep.get("memory_bytes"), b.error_rate,
-                                          *(finite_number(rep, k) for k in STORED_COUNTERS)))
-            conn.execute("COMMIT")
-        except BaseException:
-            conn.execute("ROLLBACK")
-            raise
+            os.link(temp, db)
+        except FileExistsError:
+            return None
+        except OSError as e:
+            raise HistoryError(f"{db}: cannot create ({e.strerror})") from None
         return run_id
     finally:
-        conn.close()
+        for created in (temp, temp.with_name(f"{temp.name}-journal")):
+            created.unlink(missing_ok=True)
+
+
+def _add_to(path, db, results_path, results: Results, digest) -> int:
+    """add() to the database file at `path` (named `db` in errors)."""
+    with database_errors(db):
+        conn = connect(path)
+        try:
+            conn.execute("BEGIN IMMEDIATE")
+            try:
+                run_id = _insert(conn, db, results_path, results, digest)
+                conn.execute("COMMIT")
+            except BaseException:
+                if conn.in_transaction:  # SQLite rolls back itself on some errors (a full disk)
+                    conn.execute("ROLLBACK")
+                raise
+            return run_id
+        finally:
+            conn.close()
+
+
+def _insert(conn, db, results_path, results: Results, digest) -> int:
+    """The run's rows, inside the write transaction: the check for the same
+    file comes after the write lock, so that of two processes adding it at
+    once the second finds it added."""
+    known = conn.execute("SELECT id FROM runs WHERE file_sha256 = ?", (digest,)).fetchone()
+    if known:
+        raise HistoryError(f"{results_path}: already in {db} as run {known[0]}")
+    c = results.context
+    run_id = conn.execute(
+        "INSERT INTO runs (date, machine_fingerprint, cpu_model, num_cpus, memory, os, git_commit, "
+        "sweep_sha256, file_name, file_sha256) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        (c["date"], c["machine_fingerprint"], c.get("cpu_model"), c.get("num_cpus"), c.get("memory_total"),
+         c.get("os"), compiled_commit(c), c.get("sweep_sha256"), Path(results_path).name, digest),
+    ).lastrowid
+    insert = f"INSERT INTO measurements ({', '.join(COLUMNS)}) VALUES ({', '.join('?' * len(COLUMNS))})"
+    for b in results.benchmarks:
+        for i, rep in enumerate(b.repetitions):
+            conn.execute(insert, (run_id, b.name, i, rep["real_time_ms"], rep.get("rays_per_second"),
+                                  rep.get("build_seconds"), rep.get("memory_bytes"), b.error_rate,
+                                  *(finite_number(rep, k) for k in STORED_COUNTERS)))
+    return run_id
 
 
 def _runs(conn, machine):
@@ -173,16 +232,17 @@ def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO)
     is among them."""
     results: Results = load_results(results_path)
     machine = results.context.get("machine_fingerprint")
-    conn = connect(db)
-    try:
-        digest = _sha256(results_path)
-        this = conn.execute("SELECT id, date FROM runs WHERE file_sha256 = ?", (digest,)).fetchone()
-        date = this[1] if this else results.context.get("date", "")
-        earlier = [r for r in _runs(conn, machine) if this is None or r[0] != this[0]]
-        earlier = [r for r in earlier if (r[1], r[0]) < (date, this[0] if this else float("inf"))][-window:]
-        window_reps = [_repetitions(conn, r[0]) for r in earlier]
-    finally:
-        conn.close()
+    digest = _sha256(results_path)
+    with database_errors(db):
+        conn = connect(db)
+        try:
+            this = conn.execute("SELECT id, date FROM runs WHERE file_sha256 = ?", (digest,)).fetchone()
+            date = this[1] if this else results.context.get("date", "")
+            earlier = [r for r in _runs(conn, machine) if this is None or r[0] != this[0]]
+            earlier = [r for r in earlier if (r[1], r[0]) < (date, this[0] if this else float("inf"))][-window:]
+            window_reps = [_repetitions(conn, r[0]) for r in earlier]
+        finally:
+            conn.close()
     check = Check(results, earlier, [], [], 0)
     if not earlier:
         return check
@@ -308,6 +368,11 @@ def history_figure(series: dict, palette: Palette):
 def history_page(db, folder: Path, described: Catalogue) -> str:
     """described: what the report's result files say about their structures
     (the colours follow its family order, as on the report's other pages)."""
+    with database_errors(db):
+        return _history_page(db, folder, described)
+
+
+def _history_page(db, folder: Path, described: Catalogue) -> str:
     conn = connect(db)
     try:
         machines = [m for (m,) in conn.execute(

@@ -1,12 +1,14 @@
 """`python3 -m reports merge`: joins the result files of a sweep's shards
 into one result file, still Google Benchmark's JSON (its tools/compare.py
 reads it), written atomically. Refuses files from different machines or
-sweep files, and a benchmark in two files (DESIGN.md)."""
+sweep files, a benchmark in two files, a shard in two files and, unless
+asked for a partial merge, a missing shard (DESIGN.md)."""
 
 from __future__ import annotations
 
 import json
 import math
+import re
 
 from .model import BLOCK, ResultsError, check_disjoint, entry_name, read_result_file, results_from, write_atomically
 
@@ -14,6 +16,61 @@ from .model import BLOCK, ResultsError, check_disjoint, entry_name, read_result_
 def _context_text(data, key) -> str:
     value = data["context"].get(key)
     return value if isinstance(value, str) else ""
+
+
+# The `shard` context of a file holding shards of a sweep: raybench's `i/N`,
+# or a partial merge's (what _merged_shard writes for one).
+SHARD = re.compile(r"(\d+)/(\d+)")
+PARTIAL = re.compile(r"partial merge: shards (\d+(?:,\d+)*) of (\d+) ")
+
+
+def _shards(data) -> tuple[list[int], int] | None:
+    """The shards a file holds and the sweep's shard count; None for a file
+    of no sharded sweep (`1/1`, no `shard`, a complete merge)."""
+    text = _context_text(data, "shard")
+    if m := SHARD.fullmatch(text):
+        held, count = [int(m[1])], int(m[2])
+    elif m := PARTIAL.match(text):
+        held, count = [int(i) for i in m[1].split(",")], int(m[2])
+    else:
+        return None
+    return (held, count) if count > 1 else None
+
+
+def _check_shards(paths, files) -> tuple[list[int], int] | None:
+    """The shards the files hold together, sorted, and the sweep's shard
+    count (None: no file holds shards); refuses a shard in two files and
+    shards of different counts."""
+    holder: dict[int, str] = {}  # shard: the file holding it
+    count = first = None
+    for path, data in zip(paths, files):
+        if (shards := _shards(data)) is None:
+            continue
+        held, n = shards
+        if count is None:
+            count, first = n, f"{path} is shard {held[0]}/{n}"
+        elif n != count:
+            raise ResultsError(f"{path}: shard {held[0]}/{n}, but {first}: shards of different counts are not "
+                               "one sweep")
+        for i in held:
+            if i in holder:
+                raise ResultsError(f"{path}: shard {i}/{n} is already in an earlier file ({holder[i]})")
+            holder[i] = path
+    return (sorted(holder), count) if count else None
+
+
+def _merged_shard(paths, files, partial) -> str:
+    """The merged file's `shard`: `merged from N files`, or for a partial
+    merge the shards it holds and those it lacks (which a later merge reads
+    back: PARTIAL). Without `partial`, a missing shard is refused."""
+    held, count = _check_shards(paths, files) or ([], 0)  # no sharded file: no shard missing
+    missing = [f"{i}/{count}" for i in range(1, count + 1) if i not in held]
+    if not missing:
+        return f"merged from {len(paths)} files"
+    if not partial:
+        raise ResultsError(f"shard{'s' if len(missing) > 1 else ''} {', '.join(missing)} missing: merge every shard "
+                           "of the sweep, or pass --partial to merge only these")
+    return f"partial merge: shards {','.join(map(str, held))} of {count} ({', '.join(missing)} missing)"
 
 
 def _merged_block(paths, files):
@@ -42,9 +99,10 @@ def _merged_block(paths, files):
     return merged
 
 
-def merge(paths) -> dict:
-    """The first file's context (`shard`: `merged from N files`), every
-    file's benchmarks in order, and their `raybench` blocks joined."""
+def merge(paths, partial=False) -> dict:
+    """The first file's context (`shard`: `merged from N files`, or which
+    shards a partial merge holds), every file's benchmarks in order, and
+    their `raybench` blocks joined."""
     if not paths:
         raise ResultsError("no input files")
     files = [read_result_file(p) for p in paths]
@@ -58,9 +116,10 @@ def merge(paths) -> dict:
                                "machines are not comparable")
         if _context_text(data, "sweep_sha256") != sweep:
             raise ResultsError(f"{path}: from another sweep file than {paths[0]}")
+    shard = _merged_shard(paths, files, partial)
     check_disjoint((path, map(entry_name, data["benchmarks"])) for path, data in zip(paths, files))
     merged = dict(files[0])
-    merged["context"] = {**files[0]["context"], "shard": f"merged from {len(paths)} files"}
+    merged["context"] = {**files[0]["context"], "shard": shard}
     merged["benchmarks"] = [e for data in files for e in data["benchmarks"]]
     block = _merged_block(paths, files)
     if block is not None:
@@ -79,5 +138,5 @@ def _strict(value):
     return value
 
 
-def merge_files(paths, out):
-    write_atomically(out, json.dumps(_strict(merge(paths)), indent=2) + "\n")
+def merge_files(paths, out, partial=False):
+    write_atomically(out, json.dumps(_strict(merge(paths, partial)), indent=2) + "\n")

@@ -1,6 +1,8 @@
 """reports history: add is one transaction (a process killed mid-add leaves
-the database as it was), check flags a slowdown against the earlier runs on
-the same machine only, and the report gains a history page."""
+the database as it was), racing adds of one file add it once, SQLite's
+errors (locked, full, corrupt) are one line naming the database and a failed
+add to a new database leaves no file; check flags a slowdown against the
+earlier runs on the same machine only, and the report gains a history page."""
 
 import json
 import os
@@ -9,12 +11,14 @@ import sqlite3
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
 from test_reports import REPO, make_results, reports_cli, write
 from test_reports_compare import SMALL, slowed
 
+from reports import history as history_module
 from reports.html import build_report
 
 
@@ -142,3 +146,133 @@ def test_unusable_db_exits_2(tmp_path):
     bad.write_text("not a database at all, just text" * 100)
     r = history("add", nightly(tmp_path, 1, 1), "--db", bad)
     assert r.returncode == 2 and "bad.sqlite" in r.stderr
+
+
+def one_line_error(r, db, why):
+    """A failed history command: exit 2 and one line naming the database and the cause."""
+    assert r.returncode == 2, r.stdout
+    assert r.stderr.splitlines() == [r.stderr.strip()] and str(db) in r.stderr and why in r.stderr, r.stderr
+
+
+def test_corrupt_db_is_a_one_line_error(tmp_path):
+    db = tmp_path / "h.sqlite"
+    history("add", nightly(tmp_path, 1, 1), "--db", db)
+    page = sqlite3.connect(db).execute("PRAGMA page_size").fetchone()[0]
+    data = bytearray(db.read_bytes())
+    data[page:] = b"\xff" * (len(data) - page)  # the header and schema intact, the tables garbage
+    db.write_bytes(data)
+    for action in ("add", "check"):
+        one_line_error(history(action, nightly(tmp_path, 2, 2), "--db", db), db, "malformed")
+
+
+def test_db_locked_past_the_timeout_is_a_one_line_error(tmp_path, monkeypatch):
+    db = tmp_path / "h.sqlite"
+    history("add", nightly(tmp_path, 1, 1), "--db", db)
+    before = counts(db)
+    monkeypatch.setattr(history_module, "LOCK_TIMEOUT_S", 0.2)
+    writer = sqlite3.connect(db, isolation_level=None)
+    writer.execute("BEGIN IMMEDIATE")  # another process's add, taking its time
+    try:
+        one_line_error(history("add", nightly(tmp_path, 2, 2), "--db", db), db, "locked")
+    finally:
+        writer.close()
+    assert counts(db) == before
+
+
+def full_disk(monkeypatch):
+    """SQLite's own 'database or disk is full' (SQLITE_FULL), as on a full
+    disk: no database file may grow by a page from now on."""
+    connect = sqlite3.connect
+
+    def no_room(*args, **kwargs):
+        conn = connect(*args, **kwargs)
+        pages = conn.execute("PRAGMA page_count").fetchone()[0]
+        conn.execute(f"PRAGMA max_page_count = {max(pages, 1)}")  # 0 would leave the limit unset
+        return conn
+
+    monkeypatch.setattr(sqlite3, "connect", no_room)
+
+
+def test_failed_add_to_a_new_db_leaves_no_file(tmp_path, monkeypatch):
+    f = nightly(tmp_path, 1, 1)
+    before = sorted(tmp_path.iterdir())
+    db = tmp_path / "h.sqlite"
+    full_disk(monkeypatch)
+    one_line_error(history("add", f, "--db", db), db, "full")
+    assert sorted(tmp_path.iterdir()) == before  # neither the database nor a journal or temporary file
+    monkeypatch.undo()
+    assert history("add", f, "--db", db).returncode == 0 and counts(db) == (1, 30)
+
+
+def test_failed_add_to_an_existing_db_leaves_it_as_it_was(tmp_path, monkeypatch):
+    db = tmp_path / "h.sqlite"
+    history("add", nightly(tmp_path, 1, 1), "--db", db)
+    before, files = counts(db), sorted(tmp_path.iterdir())
+    big = write(tmp_path / "big.json", make_results(reps=5, seed=3, tris=[1000, 10000], threads=(1, 2)))
+    full_disk(monkeypatch)
+    one_line_error(history("add", big, "--db", db), db, "full")
+    monkeypatch.undo()
+    assert counts(db) == before and sorted(tmp_path.iterdir()) == sorted([*files, Path(big)])
+    assert history("add", big, "--db", db).returncode == 0 and counts(db)[0] == before[0] + 1
+
+
+# `python3 -m reports history add ARGS` once every racer is ready (the file
+# argv[2] exists), each slowed down for a second before it asks for the write
+# lock, as on a loaded machine: every racer has read the history by then.
+RACING_ADD = """
+import runpy, sqlite3, sys, time
+from pathlib import Path
+connect = sqlite3.connect
+def slow_connect(*a, **k):
+    conn = connect(*a, **k)
+    def trace(statement):
+        if statement.startswith("BEGIN IMMEDIATE"):
+            time.sleep(1)
+    conn.set_trace_callback(trace)
+    return conn
+sqlite3.connect = slow_connect
+import reports.html  # the slow imports (matplotlib) before the start
+Path(sys.argv[1]).touch()
+while not Path(sys.argv[2]).exists():
+    time.sleep(0.01)
+sys.argv = ["reports", "history", "add", *sys.argv[3:]]
+runpy.run_module("reports", run_name="__main__")
+"""
+
+
+def race(tmp_path, results, db, racers=4):
+    """Runs `history add results --db db` in `racers` processes at once: their
+    (exit code, stdout, stderr)."""
+    go = tmp_path / "go"
+    ready = [tmp_path / f"ready-{i}" for i in range(racers)]
+    children = [subprocess.Popen([sys.executable, "-c", RACING_ADD, r, go, results, "--db", db], cwd=REPO,
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for r in ready]
+    deadline = time.time() + 120
+    while not all(r.exists() for r in ready):
+        assert all(c.poll() is None for c in children), [c.communicate() for c in children]
+        assert time.time() < deadline, "the racers never got ready"
+        time.sleep(0.05)
+    go.touch()
+    out = [c.communicate(timeout=120) for c in children]
+    for path in (go, *ready):
+        path.unlink()
+    return [(c.returncode, stdout, stderr) for c, (stdout, stderr) in zip(children, out)]
+
+
+@pytest.mark.parametrize("existing", [True, False], ids=["existing-db", "new-db"])
+def test_racing_adds_of_one_file_add_it_once(tmp_path, existing):
+    db = tmp_path / "h.sqlite"
+    if existing:
+        history("add", nightly(tmp_path, 1, 1), "--db", db)
+    f = nightly(tmp_path, 2, 2)
+    files = sorted(tmp_path.iterdir())
+    results = race(tmp_path, f, db)
+    assert all("Traceback" not in stderr for _, _, stderr in results), results
+    added = [stdout for rc, stdout, _ in results if rc == 0]
+    run = 1 + existing
+    assert added == [f"{f}: added to {db} as run {run}\n"], results
+    refused = [(rc, stderr) for rc, _, stderr in results if rc != 0]
+    # What a second add after the first gets.
+    assert refused == [(2, f"reports history: {f}: already in {db} as run {run}\n")] * (len(results) - 1)
+    assert counts(db) == (run, 30 * run)
+    assert sorted(tmp_path.iterdir()) == sorted({*files, db})  # no temporary file left
