@@ -17,6 +17,7 @@
 #include <iostream>
 #include <map>
 #include <regex>
+#include <set>
 #include <tuple>
 #include <unistd.h>
 
@@ -66,6 +67,8 @@ std::string mesh_description(const SceneSpec& s, std::size_t tris) {
     std::string d = "mesh v1";
     if (!s.mesh.empty()) {
         // A file is identified by its path, size and modification time.
+        if (!std::filesystem::is_regular_file(s.mesh))
+            throw MeshFileError(s.mesh + (std::filesystem::exists(s.mesh) ? ": not a regular file" : ": no such file"));
         const auto size = std::filesystem::file_size(s.mesh);
         const auto mtime = std::filesystem::last_write_time(s.mesh).time_since_epoch().count();
         return d + "|file=" + std::filesystem::absolute(s.mesh).string() + "|size=" + std::to_string(size) +
@@ -128,7 +131,27 @@ public:
                 ->Unit(benchmark::kMillisecond);
     }
 
-    bool failed() const { return failed_; }
+    /// Prepares every scene of the run once, one at a time, before anything
+    /// is timed (its mesh, rays and reference answers go to the cache), so a
+    /// scene that cannot be made is reported now, not after every other
+    /// benchmark has run. Its benchmarks fail with the same error later.
+    void check_scenes() {
+        std::set<std::tuple<const SceneSpec*, std::size_t, double>> seen;
+        for (const BenchCase& c : cases_) {
+            if (!seen.insert({c.scene, c.tris, c.simplify}).second) continue;
+            try {
+                prepare(cache_, *c.scene, c.tris, c.simplify);
+            } catch (const std::exception& e) {
+                std::cerr << "raybench: error: scene '" << c.scene->name << "'"
+                          << (c.scene->mesh.empty() ? " at " + std::to_string(c.tris) + " triangles" : "")
+                          << (c.simplify != 1.0 ? " simplified to " + std::to_string(c.simplify) : "") << ": "
+                          << e.what() << " (its benchmarks fail; the others run)\n";
+            }
+        }
+    }
+
+    /// The benchmarks that failed, each with its reason, in run order.
+    const std::vector<std::pair<std::string, std::string>>& failures() const { return failures_; }
 
 private:
     /// Everything about the current case that is measured once.
@@ -176,7 +199,7 @@ private:
                                                   : compare_simplified(s.reference_hits, r.hits, s.rays, s.diagonal);
         } catch (const std::exception& e) {
             state_.error = e.what();
-            failed_ = true;
+            failures_.emplace_back(c.name(), e.what());
         }
     }
 
@@ -272,7 +295,35 @@ private:
     CaseState state_;
     std::unique_ptr<PreparedScene> scene_;
     std::tuple<const SceneSpec*, std::size_t, double> scene_key_{nullptr, 0, 0.0};
-    bool failed_ = false;
+    std::vector<std::pair<std::string, std::string>> failures_;
+};
+
+/// Google Benchmark's console table on stdout, and its JSON kept in memory
+/// until the run is over, so that an interrupted run leaves no file behind.
+class ConsoleAndJson final : public benchmark::BenchmarkReporter {
+public:
+    ConsoleAndJson() {
+        json_.SetOutputStream(&json_text_);
+        json_.SetErrorStream(&std::cerr);
+    }
+    bool ReportContext(const Context& context) override {
+        json_.ReportContext(context);
+        return console_->ReportContext(context);
+    }
+    void ReportRuns(const std::vector<Run>& runs) override {
+        console_->ReportRuns(runs);
+        json_.ReportRuns(runs);
+    }
+    void Finalize() override {
+        console_->Finalize();
+        json_.Finalize();
+    }
+    std::string json() const { return json_text_.str(); }
+
+private:
+    benchmark::BenchmarkReporter* console_ = benchmark::CreateDefaultDisplayReporter();  // a static of the library
+    benchmark::JSONReporter json_;
+    std::ostringstream json_text_;
 };
 
 }  // namespace
@@ -346,16 +397,11 @@ int run_bench(const BenchOptions& o) {
     benchmark::AddCustomContext("raybench_reference", reference_spec);
     benchmark::AddCustomContext("raybench_baseline", sweep.baseline);
 
-    // Google Benchmark writes its JSON to a temporary file beside the target;
-    // only a finished run renames it into place.
-    std::string temp;
+    // The results are written only when the run is over: first make sure
+    // they can be (the folder exists and takes a file), not after an hour.
+    if (!o.out.empty()) AtomicFile probe(o.out);
     std::vector<std::string> args = {"raybench", "--benchmark_repetitions=" + std::to_string(sweep.repetitions),
                                      "--benchmark_min_time=" + std::to_string(sweep.min_time)};
-    if (!o.out.empty()) {
-        temp = o.out + ".tmp" + std::to_string(::getpid());
-        args.push_back("--benchmark_out=" + temp);
-        args.push_back("--benchmark_out_format=json");
-    }
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     int argc = int(argv.size());
@@ -363,28 +409,26 @@ int run_bench(const BenchOptions& o) {
 
     const nlohmann::ordered_json block = raybench_block(sweep, cases);
     BenchRunner runner(sweep, std::move(cases), cache);
+    runner.check_scenes();
     runner.register_all();
-    benchmark::RunSpecifiedBenchmarks();
+    ConsoleAndJson reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
     benchmark::Shutdown();
     std::cerr << (isatty(STDERR_FILENO) ? "\r\033[K" : "") << "done\n";
-    if (!temp.empty()) {
-        if (runner.failed()) {
-            std::remove(temp.c_str());
-            std::cerr << "raybench: error: some benchmarks failed (see above); " << o.out << " not written\n";
-            return 1;
-        }
-        std::ifstream in(temp);
-        std::stringstream text;
-        text << in.rdbuf();
-        in.close();
-        std::remove(temp.c_str());
-        nlohmann::ordered_json results = nlohmann::ordered_json::parse(non_finite_to_null(text.str()));
+    if (!o.out.empty()) {
+        // Failed benchmarks stay in the file as Google Benchmark reports them
+        // (error_occurred, error_message): the others' results are kept.
+        nlohmann::ordered_json results = nlohmann::ordered_json::parse(non_finite_to_null(reporter.json()));
         results["raybench"] = block;
         AtomicFile file(o.out);
         file.stream() << results.dump(2) << "\n";
         file.commit();
     }
-    return runner.failed() ? 1 : 0;
+    for (const auto& [name, error] : runner.failures()) std::cerr << "raybench: error: " << name << ": " << error << "\n";
+    if (runner.failures().empty()) return 0;
+    std::cerr << "raybench: error: " << runner.failures().size() << " benchmark(s) failed"
+              << (o.out.empty() ? "" : "; the others' results are in " + o.out) << "\n";
+    return 1;
 }
 
 }  // namespace raybench

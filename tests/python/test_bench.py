@@ -3,6 +3,8 @@ Google Benchmark's JSON schema, accuracy counters, shards, merge refusals,
 and Google Benchmark's own tools/compare.py reading raybench's results."""
 
 import json
+import resource
+import signal
 import re
 import shutil
 import subprocess
@@ -302,3 +304,79 @@ def test_google_benchmark_compare_reads_two_result_files(results, tmp_path):
     r = google_compare(a, b)
     assert r.returncode == 0, r.stderr
     assert "ball/400/random/bvh:split=sah-binned/closest/1" in r.stdout
+
+
+# ---------------------------------------------------------------------------
+# Faults: nothing a user had is lost, and one failing scene loses no other result.
+
+LONG = SWEEP.replace("repetitions = 2", "repetitions = 50").replace("min_time = 0.01", "min_time = 0.2")
+
+
+def old_results(tmp_path):
+    out = tmp_path / "results.json"
+    out.write_text('{"an": "earlier run"}\n')
+    return out
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
+def test_a_signal_leaves_the_old_results_and_no_temporary_file(raybench_bin, tmp_path, sig):
+    out = old_results(tmp_path)
+    (tmp_path / "long.toml").write_text(LONG)
+    bench = subprocess.Popen([raybench_bin, "bench", "--config", tmp_path / "long.toml", "--out", out,
+                              "--cache", tmp_path / "cache"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                             text=True)
+    for line in bench.stderr:  # stopped once timing has begun
+        if line.startswith("[2/"):
+            break
+    bench.send_signal(sig)
+    bench.communicate(timeout=60)
+    assert bench.returncode == -sig
+    assert out.read_text() == '{"an": "earlier run"}\n'
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cache", "long.toml", "results.json"]
+
+
+def test_a_write_that_fails_is_an_error_naming_the_file_and_keeps_the_old_results(raybench_bin, cli, tmp_path):
+    # A file-size limit makes the write fail as a full disk does (EFBIG for
+    # ENOSPC), with no privileges needed; the scene cache is filled first.
+    run_bench(cli, tmp_path, SWEEP, "--filter", "bvh")
+    out = old_results(tmp_path)
+
+    def limit_file_size():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past the limit fails instead of killing
+
+    r = subprocess.run([raybench_bin, "bench", "--config", tmp_path / "sweep.toml", "--out", out, "--cache",
+                        tmp_path / "cache", "--filter", "bvh"], capture_output=True, text=True,
+                       preexec_fn=limit_file_size, timeout=300)
+    assert r.returncode == 1
+    assert f"raybench: error: {out}: write failed (File too large)" in r.stderr.splitlines()
+    assert out.read_text() == '{"an": "earlier run"}\n'
+    assert not [p for p in tmp_path.iterdir() if ".tmp" in p.name]
+
+
+def test_an_output_folder_that_does_not_exist_fails_before_anything_runs(cli, tmp_path):
+    (tmp_path / "s.toml").write_text(LONG)
+    r = cli("bench", "--config", tmp_path / "s.toml", "--out", tmp_path / "absent" / "r.json", ok=False)
+    assert r.returncode == 1 and "absent/r.json: cannot write (No such file or directory)" in r.stderr
+    assert "[1/" not in r.stderr  # refused before the first benchmark
+
+
+def test_a_failing_scene_is_reported_first_and_the_others_are_kept(cli, tmp_path):
+    sweep = SWEEP.replace('accels = ["brute:kernel=mt", "brute:kernel=wt", "bvh:split=sah-binned", "embree:quality=medium"]',
+                          'accels = ["bvh:split=sah-binned"]')
+    sweep += '\n[[scene]]\nname = "gone"\nmesh = "absent.ply"\n'
+    (tmp_path / "s.toml").write_text(sweep)
+    out = tmp_path / "r.json"
+    r = cli("bench", "--config", tmp_path / "s.toml", "--out", out, "--cache", tmp_path / "cache", ok=False)
+    assert r.returncode == 1
+    lines = r.stderr.splitlines()
+    first = next(i for i, line in enumerate(lines) if "scene 'gone'" in line)
+    assert "absent.ply: no such file" in lines[first] and first < min(i for i, l in enumerate(lines) if l.startswith("[1/"))
+    assert lines[-1] == f"raybench: error: 2 benchmark(s) failed; the others' results are in {out}"
+    data = json.loads(out.read_text())
+    failed = {e["name"] for e in data["benchmarks"] if e.get("error_occurred")}
+    kept = {e["run_name"] for e in data["benchmarks"] if not e.get("error_occurred")}
+    assert failed == {"gone/0/random/bvh:split=sah-binned/closest/1", "gone/0/random/bvh:split=sah-binned/any/1"}
+    assert kept == {"ball/400/random/bvh:split=sah-binned/closest/1", "ball/400/random/bvh:split=sah-binned/any/1"}
+    summary = reports_cli("table", out, "--baseline", "bvh:split=sah-binned", ok=False)
+    assert summary.returncode == 0 and "'gone/0/random/bvh:split=sah-binned/closest/1' failed" in summary.stderr
