@@ -87,9 +87,12 @@ public:
     /// The temporary path, for writers (OpenMesh) that insist on a file name.
     const std::string& temp_path() const { return temp_; }
 
-    /// Flushes, syncs and renames; throws naming the target and the system's
-    /// reason (a full disk: "No space left on device") if any step fails.
-    void commit() {
+    /// Flushes and syncs the data: after it only the rename is left, so a
+    /// command writing several files syncs them all before committing any.
+    /// Throws naming the target and the system's reason (a full disk: "No
+    /// space left on device").
+    void sync() {
+        if (synced_) return;
         // A write that failed while the data was streamed in left its errno:
         // the stream's failure is the last thing that set it.
         int error = out_ ? 0 : errno;
@@ -111,8 +114,15 @@ public:
                 fail("write failed", error);
             }
             ::close(fd);
-            if (std::rename(temp_.c_str(), target_.c_str()) != 0) fail("cannot rename the temporary file", errno);
         }
+        synced_ = true;
+    }
+
+    /// sync(), then renames over the target.
+    void commit() {
+        sync();
+        if (!in_place_ && std::rename(temp_.c_str(), target_.c_str()) != 0)
+            fail("cannot rename the temporary file", errno);
         committed_ = true;
         unregister_temporary();
     }
@@ -150,7 +160,7 @@ private:
     bool in_place_;
     std::string temp_;
     std::ofstream out_;
-    bool committed_ = false;
+    bool synced_ = false, committed_ = false;
     std::atomic<const char*>* slot_ = nullptr;
 };
 

@@ -11,7 +11,6 @@
 #include <stdexcept>
 
 #include "accels/core/fp_mode.h"
-#include "datasets_gen/atomic_file.h"
 
 namespace raybench {
 namespace {
@@ -81,9 +80,7 @@ void Tracer::trace(const Accelerator& accel, std::span<const Ray> rays, Query qu
     r.cpu_seconds = double(cpu_ns.load()) * 1e-9;
 }
 
-void write_hits(const TraceResult& result, const std::string& path) {
-    AtomicFile file(path);
-    std::ostream& out = file.stream();
+void write_hits(const TraceResult& result, std::ostream& out) {
     out << "ray,hit,t,prim,u,v\n";
     const std::size_t n = result.query == Query::closest ? result.hits.size() : result.occluded.size();
     std::string line;
@@ -99,7 +96,6 @@ void write_hits(const TraceResult& result, const std::string& path) {
         }
         out << line;
     }
-    file.commit();
 }
 
 }  // namespace raybench

@@ -4,6 +4,7 @@
 #include <tbb/task_arena.h>
 
 #include <cstdint>
+#include <iosfwd>
 #include <memory>
 #include <span>
 #include <string>
@@ -44,9 +45,9 @@ private:
     std::unique_ptr<tbb::task_arena> arena_;  ///< null for one thread: trace on the caller's
 };
 
-/// Writes `ray,hit,t,prim,u,v` atomically. For any-hit queries only `hit` is
-/// known; t, prim, u and v are left empty.
-void write_hits(const TraceResult& result, const std::string& path);
+/// Writes `ray,hit,t,prim,u,v`. For any-hit queries only `hit` is known; t,
+/// prim, u and v are left empty.
+void write_hits(const TraceResult& result, std::ostream& out);
 
 Query parse_query(const std::string& text);
 

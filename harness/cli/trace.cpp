@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "datasets_gen/atomic_file.h"
 #include "datasets_gen/mesh_io.h"
@@ -21,8 +22,7 @@ struct TraceOptions {
     int threads = 1;
 };
 
-void write_stats(const Accelerator& accel, const TraceResult& r, std::size_t rays, int threads,
-                 const std::string& path) {
+void write_stats(const Accelerator& accel, const TraceResult& r, std::size_t rays, int threads, std::ostream& out) {
     const BuildStats& s = accel.stats();
     nlohmann::ordered_json j;
     // The figures a bench counter also has go by its name (bench/counters.h).
@@ -43,19 +43,28 @@ void write_stats(const Accelerator& accel, const TraceResult& r, std::size_t ray
     j["triangle_references"] = s.triangle_references;
     j["degenerate_triangles"] = s.degenerate_triangles;
     if (s.sah_cost >= 0) j[key(counter::sah_cost)] = s.sah_cost;
-    AtomicFile file(path);
-    file.stream() << std::setw(2) << j << "\n";
-    file.commit();
+    out << std::setw(2) << j << "\n";
 }
 
 void run(const TraceOptions& o) {
     const Query query = parse_query(o.query);
+    // Both outputs are opened (as temporary files) before the trace, so a
+    // bad path fails at once; both are written and synced before either
+    // replaces its target, so a failure leaves neither.
+    AtomicFile hits(o.out);
+    std::optional<AtomicFile> stats;
+    if (!o.stats.empty()) stats.emplace(o.stats);
     const Mesh mesh = read_mesh(o.mesh);
     const std::vector<Ray> rays = read_rays(o.rays);
     const auto accel = make_accelerator(o.accel, mesh, BuildOptions{o.threads});
     const TraceResult result = Tracer(o.threads).trace(*accel, rays, query);
-    write_hits(result, o.out);
-    if (!o.stats.empty()) write_stats(*accel, result, rays.size(), o.threads, o.stats);
+    write_hits(result, hits.stream());
+    hits.sync();
+    if (stats) {
+        write_stats(*accel, result, rays.size(), o.threads, stats->stream());
+        stats->commit();
+    }
+    hits.commit();
     std::cerr << accel->spec() << ": " << rays.size() << " rays in " << result.seconds << " s ("
               << (result.seconds > 0 ? double(rays.size()) / result.seconds / 1e6 : 0.0) << " Mrays/s), build "
               << accel->stats().build_seconds << " s\n";

@@ -134,3 +134,16 @@ def test_the_overhead_tool_names_a_bad_argument(raybench_bin, args, named):
     assert r.returncode == 1 and named in r.stderr and "usage: raybench_overhead" in r.stderr, r.stderr
     r = subprocess.run([overhead, "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.startswith("usage: raybench_overhead")
+
+
+@pytest.mark.parametrize("bad", ["out", "stats"])
+def test_trace_checks_its_outputs_before_reading_or_tracing(cli, tmp_path, bad):
+    # The mesh is missing too: an output that cannot be written must be
+    # named first, before any input is read or anything traced.
+    outputs = {"out": tmp_path / "hits.csv", "stats": tmp_path / "stats.json"}
+    outputs[bad] = tmp_path / "absent" / outputs[bad].name
+    (tmp_path / "ok.csv").write_text(RAYS_CSV)
+    r = cli("trace", "--mesh", tmp_path / "absent.obj", "--rays", tmp_path / "ok.csv", "--accel", "brute",
+            "--out", outputs["out"], "--stats", outputs["stats"], ok=False)
+    assert r.returncode == 1 and f"{outputs[bad]}: cannot write (No such file or directory)" in r.stderr, r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ok.csv"]
