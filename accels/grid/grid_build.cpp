@@ -200,6 +200,24 @@ private:
 
 }  // namespace
 
+// The cells a triangle meets, projected onto an axis plane, cover its
+// projection there, so it meets at least (projected area) / (cell face area)
+// of them.
+double least_grid_references(const Mesh& mesh, const std::vector<std::uint32_t>& ids, const GridLayout& g) {
+    double total = 0;
+    for (std::uint32_t id : ids) {
+        const Triangle tri = mesh.triangle(id);
+        const Vec3d normal = cross(Vec3d(tri.p1) - Vec3d(tri.p0), Vec3d(tri.p2) - Vec3d(tri.p0));
+        double least = 1;
+        for (int a = 0; a < 3; ++a) {  // the plane normal to axis a
+            const double u = g.cell_size[(a + 1) % 3], v = g.cell_size[(a + 2) % 3];
+            if (u > 0 && v > 0) least = std::max(least, 0.5 * std::abs(normal[a]) / (u * v));
+        }
+        total += std::floor(least);
+    }
+    return total;
+}
+
 GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
     GridCells g;
     const std::vector<std::uint32_t> ids = mesh.hittable_triangles();
@@ -210,17 +228,21 @@ GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
     g.layout = grid_layout(bounds, ids.size(), params);
     const CellAssigner assign(g.layout, params.insert);
 
-    // Pass 1: count the references of each cell.
     const std::size_t cells = std::size_t(g.layout.cell_count());
+    const auto too_many = [&] {
+        return SpecError("grid: more than " + std::to_string(max_grid_references) + " triangle references (" +
+                         std::to_string(ids.size()) + " triangles in " + std::to_string(cells) +
+                         " cells); use a smaller 'res' or 'lambda', or another structure");
+    };
+    if (least_grid_references(mesh, ids, g.layout) > double(max_grid_references)) throw too_many();
+
+    // Pass 1: count the references of each cell.
     g.offsets.assign(cells + 1, 0);
     std::uint64_t total = 0;
     for (std::uint32_t id : ids)
         assign.for_each_cell(mesh.triangle(id), [&](std::uint32_t c) {
             ++g.offsets[c];
-            if (++total > max_grid_references)  // stops a quadratic count early
-                throw SpecError("grid: more than " + std::to_string(max_grid_references) + " triangle references (" +
-                                std::to_string(ids.size()) + " triangles in " + std::to_string(cells) +
-                                " cells); use a smaller 'res' or 'lambda', or another structure");
+            if (++total > max_grid_references) throw too_many();  // stops a quadratic count early
         });
 
     // Prefix sum: offsets[c] becomes the end of cell c.

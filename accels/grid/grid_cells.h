@@ -64,6 +64,12 @@ struct GridLayout {
 /// SpecError when the grid would exceed `max_grid_cells`.
 GridLayout grid_layout(const AABB& bounds, std::size_t triangles, const GridParams& params);
 
+/// A lower bound on the references triangles `ids` make in `layout`, found
+/// without visiting a cell (from each triangle's projected areas), so that
+/// coincident or large triangles in fine cells, which would take minutes to
+/// count, are refused at once.
+double least_grid_references(const Mesh& mesh, const std::vector<std::uint32_t>& ids, const GridLayout& layout);
+
 struct GridCells {
     GridLayout layout;
     std::vector<std::uint32_t> offsets;  ///< cell c holds references [offsets[c], offsets[c + 1])

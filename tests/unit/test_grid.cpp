@@ -283,20 +283,38 @@ TEST(GridCells, LongThinTrianglesAcrossManyCellsAreInExactlyTheirCells) {
     }
 }
 
-TEST(GridCells, MoreReferencesThanTheLimitIsAClearSpecErrorRaisedEarly) {
-    // Identical triangles in a fine grid: references grow as triangles x cells.
-    // With insert=bbox every triangle goes into all 4096 x 4096 cells of the
-    // flat grid, so the ninth passes the limit of 2^27.
-    const std::vector<Vec3f> corners = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-    const Mesh mesh(corners, std::vector<TriangleIndices>(1000, TriangleIndices{0, 1, 2}));
+TEST(GridCells, TheLeastReferencesBoundNeverExceedsTheCount) {
+    for (const char* name : {"sphere", "soup", "slivers", "fan", "terrain"}) {
+        const Mesh mesh = generate(name, 300, 4, {});
+        for (int res : {3, 17, 40}) {
+            const GridCells cells = build_grid_cells(mesh, GridParams{.res = res});
+            const double least = least_grid_references(mesh, mesh.hittable_triangles(), cells.layout);
+            EXPECT_LE(least, double(cells.prims.size())) << name << " res=" << res;
+            EXPECT_GE(least, double(mesh.hittable_triangles().size())) << name;  // at least one cell each
+        }
+    }
+}
+
+void expect_too_many_references(const Mesh& mesh, const GridParams& params) {
     try {
-        build_grid_cells(mesh, GridParams{.res = 4096, .insert = GridInsert::bbox});
+        build_grid_cells(mesh, params);
         FAIL() << "no error";
     } catch (const SpecError& e) {
         const std::string what = e.what();
         EXPECT_NE(what.find("more than 134217728 triangle references"), std::string::npos) << what;
         EXPECT_NE(what.find("'res'"), std::string::npos) << what;
     }
+}
+
+TEST(GridCells, MoreReferencesThanTheLimitIsAClearSpecError) {
+    // Coincident triangles in fine cells: references grow as triangles x
+    // cells. Their area alone shows it, before any cell is visited.
+    const Mesh coincident({{0, 0, 0}, {1, 0, 0}, {0, 1, 0.3f}}, std::vector<TriangleIndices>(200000, {0, 1, 2}));
+    expect_too_many_references(coincident, GridParams{.res = 0});
+    // Slivers along the diagonal have almost no area, but with insert=bbox
+    // each goes into all 256^3 cells of its box: the count stops at the ninth.
+    const Mesh slivers({{0, 0, 0}, {1, 1, 1}, {1, 1, 0.999f}}, std::vector<TriangleIndices>(1000, {0, 1, 2}));
+    expect_too_many_references(slivers, GridParams{.res = 256, .insert = GridInsert::bbox});
 }
 
 TEST(GridCells, SatNeverHoldsMoreReferencesThanBbox) {
