@@ -174,7 +174,8 @@ def parser():
 
     t = sub.add_parser("table", help="print the speed table: every structure as a ratio to a baseline (Markdown)")
     t.add_argument("results", nargs="+", help="result files of raybench bench")
-    t.add_argument("--baseline", default=BASELINE, help=f"the spec, as the sweep names it, to divide by ({BASELINE})")
+    t.add_argument("--baseline", default=BASELINE, help=f"the structure to divide by: the spec as the sweep wrote it, or its family with some of "
+                   f"its parameters (default {BASELINE})")
     t.set_defaults(run=cmd_table)
 
     a = sub.add_parser("advise", help="the cheapest measured configuration for a scene that is accurate enough")

@@ -22,12 +22,34 @@ def _rate(b):
     return r / 1e6 if r else None
 
 
+def _names(entry, wanted: str) -> bool:
+    """Whether a benchmark's structure is `wanted` as a user may spell it:
+    the spec as the sweep wrote it, or the family with a subset of the
+    canonical parameters (`embree` names `embree:quality=medium,...`)."""
+    if entry.spec == wanted:
+        return True
+    family, _, tail = wanted.partition(":")
+    given = dict(kv.split("=", 1) for kv in tail.split(",") if "=" in kv)
+    return entry.family == family and given.items() <= entry.params.items()
+
+
+def _baseline_of(path, group, specs, baseline):
+    """The spec of `specs` (spec -> query -> Benchmark) that `baseline`
+    names, None if none does; refuses a name that fits several."""
+    named = [spec for spec, queries in specs.items() if _names(next(iter(queries.values())), baseline)]
+    if len(named) > 1:
+        raise ResultsError(f"{path}: --baseline '{baseline}' names {len(named)} structures of {group}: "
+                           f"{', '.join(named)}; give one of them")
+    return named[0] if named else None
+
+
 def speed_table(paths, baseline=BASELINE, warn=None) -> str:
     """One table per (scene, size, ray kind, threads): a row per spec with
     closest and any Mrays/s and their ratios to `baseline`, build seconds and
     build speed as a ratio (baseline build time / this build time), bytes per
-    triangle, nodes and triangles per ray and the SAH cost. Raises
-    ResultsError when a group has no `baseline` entry to divide by."""
+    triangle, nodes and triangles per ray and the SAH cost. A group without
+    the baseline has no ratios and says so; raises ResultsError when no group
+    of a file has it."""
     kwargs = {} if warn is None else {"warn": warn}
     out = []
     for path in paths:
@@ -44,16 +66,19 @@ def speed_table(paths, baseline=BASELINE, warn=None) -> str:
                    f"build, {c.get('raybench_compiler', '?')} {c.get('raybench_cxx_flags', '')}; "
                    f"Embree {c.get('embree_version', '?')}; commit {compiled_commit(c)[:12]}; "
                    f"sweep {c.get('sweep_file', '?')}")
+        found = {key: _baseline_of(path, f"scene '{key[0]}' ({key[1]} triangles, {key[2]} rays, {key[3]} threads)",
+                                   specs, baseline) for key, specs in groups.items()}
+        if not any(found.values()):
+            raise ResultsError(f"{path}: no scene has '{baseline}' to compare with")
         for (scene, tris, rays, threads), specs in groups.items():
-            if baseline not in specs:
-                raise ResultsError(f"{path}: scene '{scene}' ({tris} triangles, {rays} rays, {threads} threads) "
-                                   f"has no '{baseline}' to compare with")
-            base = specs[baseline]
+            base_spec = found[(scene, tris, rays, threads)]
+            base = specs.get(base_spec, {})
             base_build = next((q.counter("build_seconds") for q in base.values()), None)
             any_entry = next(iter(next(iter(specs.values())).values()))
+            ratios = f"ratios to `{base_spec}`" if base_spec else f"no `{baseline}` measured here, so no ratios"
             out.append("")
             out.append(f"**{scene}**: {int(any_entry.triangles):,} triangles, {int(any_entry.counter('rays') or 0):,} "
-                       f"{rays} rays, {threads} thread(s); medians of the repetitions, ratios to `{baseline}`")
+                       f"{rays} rays, {threads} thread(s); medians of the repetitions, {ratios}")
             out.append("")
             out.append("| spec | closest Mrays/s | vs base | any Mrays/s | vs base | build s | build speed vs base "
                        "| bytes/tri | nodes/ray | tris/ray | SAH cost |")

@@ -58,6 +58,32 @@ def test_another_baseline_and_a_missing_one(results_file):
     assert "results.json" in err and "grid:res=auto" in err
 
 
+def test_the_baseline_is_named_by_its_parameters_not_its_spelling(results_file):
+    # `embree` and `kdtree` name the only Embree and kd-tree of the file by
+    # their canonical parameters; a name that fits two is refused.
+    for spelling, spec in [("embree", "embree:quality=medium"), ("embree:robust=0", "embree:quality=medium"),
+                           ("kdtree", "kdtree:split=sah")]:
+        code, text, _ = table(results_file, "--baseline", spelling)
+        assert code == 0 and rows(text)[spec][0][2] == "1.00×", (spelling, text)
+        assert f"ratios to `{spec}`" in text
+    code, text, err = table(results_file, "--baseline", "embree:quality=low")
+    assert code == 2 and "embree:quality=low" in err
+
+
+def test_a_scene_without_the_baseline_has_no_ratios_and_the_others_do(tmp_path):
+    data = make_results(reps=3, noise=0.0, tris=[10000], threads=(1,),
+                        specs=["bvh:split=sah-binned", "embree:quality=medium"])
+    data["benchmarks"] += [{**e, "name": e["name"].replace("sphere/", "lonely/", 1),
+                            "run_name": e["run_name"].replace("sphere/", "lonely/", 1)}
+                           for e in data["benchmarks"] if "bvh:" in e["name"]]
+    code, text, err = table(write(tmp_path / "r.json", data))
+    assert code == 0, err
+    assert "**lonely**" in text and "no `embree:quality=medium` measured here, so no ratios" in text
+    lonely = text[text.index("**lonely**"):]
+    assert rows(lonely)["bvh:split=sah-binned"][0][2] == "–"
+    assert "ratios to `embree:quality=medium`" in text[:text.index("**lonely**")]
+
+
 def test_not_a_result_file(tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text("{")
