@@ -322,9 +322,12 @@ def old_results(tmp_path):
 def test_a_signal_leaves_the_old_results_and_no_temporary_file(raybench_bin, tmp_path, sig):
     out = old_results(tmp_path)
     (tmp_path / "long.toml").write_text(LONG)
+    # The signal's default action restored: a shell that starts pytest in the
+    # background has the child ignore SIGINT, and raybench leaves an ignored
+    # signal ignored (as nohup wants).
     bench = subprocess.Popen([raybench_bin, "bench", "--config", tmp_path / "long.toml", "--out", out,
                               "--cache", tmp_path / "cache"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                             text=True)
+                             text=True, preexec_fn=lambda: signal.signal(sig, signal.SIG_DFL))
     for line in bench.stderr:  # stopped once timing has begun
         if line.startswith("[2/"):
             break

@@ -130,13 +130,13 @@ def test_the_report_opens_with_the_verdict(runs, db, tmp_path):
     assert SLOWER in verdict and LESS_ACCURATE in verdict and "wrong_prim" in verdict
 
 
-def nightly(tmp_path, db_runs, raybench_bin):
-    """scripts/nightly on the trial's sweep, over a history holding db_runs."""
+def nightly(tmp_path, db_runs, raybench_bin, sweep=NIGHTLY):
+    """scripts/nightly on a sweep (the trial's), over a history holding db_runs."""
     out = tmp_path / "out"
     (out / "nightly").mkdir(parents=True)
     for run in db_runs:
         reports_cli("history", "add", run, "--db", out / "history.sqlite")
-    (tmp_path / "nightly.toml").write_text(NIGHTLY)
+    (tmp_path / "nightly.toml").write_text(sweep)
     env = {**os.environ, "RAYBENCH_SWEEP": str(tmp_path / "nightly.toml"), "RAYBENCH_OUT": str(out),
            "RAYBENCH_BUILD_DIR": str(Path(raybench_bin).parents[1])}
     r = subprocess.run(["bash", REPO / "scripts" / "nightly"], env=env, capture_output=True, text=True)
@@ -152,15 +152,17 @@ def test_the_nightly_passes_on_an_identical_history(runs, raybench_bin, tmp_path
 
 
 def test_the_nightly_re_measures_a_suspect_and_reports_it_once_confirmed(runs, raybench_bin, tmp_path):
-    # A history in which the median BVH was as fast as an 8-wide SAH BVH: the
-    # night's real median BVH (about 2x slower) is slower than all of it, and
-    # stays so when re-measured. Five runs: the prediction interval of three
-    # (Student's t with 2 degrees of freedom) would be wider than that.
-    wide_as_median = NIGHTLY.replace('"bvh:split=median"', '"bvh:split=sah-binned,width=8"')
-    faster = [renamed_run(raybench_bin, tmp_path, f"faster-{i}", wide_as_median,
-                          {"ball/20000/random/bvh:split=sah-binned,width=8/closest/1": BIGGER}, tmp_path / "cache")
+    # A history in which a coarse grid was as fast as an 8-wide SAH BVH: the
+    # night's real grid (about 6x slower) is slower than all of it, and stays
+    # so when re-measured. A slowdown no history's spread hides, even on a
+    # busy machine, where the prediction interval of five runs (Student's t
+    # with 4 degrees of freedom) is wide; a 2x one was missed there.
+    suspect = "ball/20000/random/grid:res=8/closest/1"
+    wide = NIGHTLY.replace('"bvh:split=median"', '"bvh:split=sah-binned,width=8"')
+    faster = [renamed_run(raybench_bin, tmp_path, f"faster-{i}", wide,
+                          {"ball/20000/random/bvh:split=sah-binned,width=8/closest/1": suspect}, tmp_path / "cache")
               for i in range(5)]
-    r, out = nightly(tmp_path, faster, raybench_bin)
+    r, out = nightly(tmp_path, faster, raybench_bin, NIGHTLY.replace('"bvh:split=median"', '"grid:res=8"'))
     assert r.returncode == 1, r.stdout + r.stderr
-    assert "re-measuring the suspects" in r.stdout and BIGGER.replace(".", "\\.") in r.stdout
+    assert "re-measuring the suspects" in r.stdout and suspect.replace(".", "\\.") in r.stdout, r.stdout
     assert list((out / "nightly").glob("*-rerun.json"))
