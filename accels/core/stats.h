@@ -16,6 +16,9 @@ struct BuildStats {
     std::size_t triangle_references = 0;    ///< > triangles when a structure duplicates
     std::size_t degenerate_triangles = 0;   ///< left out of the structure
     double sah_cost = -1;
+    /// False where the engine does not expose its tree (Embree): nodes,
+    /// leaves, max_depth and triangle_references are then unknown, not 0.
+    bool shape_known = true;
 };
 
 /// Per-ray work, gathered by the counting build of a traversal.

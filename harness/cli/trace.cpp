@@ -37,10 +37,12 @@ void write_stats(const Accelerator& accel, const TraceResult& r, std::size_t ray
     j[key(counter::memory_bytes)] = s.structure_bytes + s.geometry_bytes;
     j[key(counter::structure_bytes)] = s.structure_bytes;
     j[key(counter::geometry_bytes)] = s.geometry_bytes;
-    j["nodes"] = s.nodes;
-    j["leaves"] = s.leaves;
-    j["max_depth"] = s.max_depth;
-    j["triangle_references"] = s.triangle_references;
+    if (s.shape_known) {
+        j["nodes"] = s.nodes;
+        j["leaves"] = s.leaves;
+        j["max_depth"] = s.max_depth;
+        j["triangle_references"] = s.triangle_references;
+    }
     j["degenerate_triangles"] = s.degenerate_triangles;
     if (s.sah_cost >= 0) j[key(counter::sah_cost)] = s.sah_cost;
     out << std::setw(2) << j << "\n";

@@ -132,10 +132,13 @@ def test_trace_stats_keys_are_the_documented_ones_in_order(cli, tmp_path):
         cli("trace", "--mesh", mesh, "--rays", rays, "--accel", spec, "--out", tmp_path / "h.csv", "--stats", stats)
         keys = list(json.loads(stats.read_text()))
         assert sorted(set(keys) - set(table)) == [], f"trace --stats ({spec}) writes keys {DESIGN} does not list"
-        # In the documented order; only sah_cost is optional (bvh has it).
+        # In the documented order. Optional: sah_cost (bvh has it), and the
+        # tree's shape, which Embree does not expose (left out, not 0).
         assert keys == [k for k in table if k in keys], spec
         if spec == "bvh":
             assert keys == table
+        shape = {"nodes", "leaves", "max_depth", "triangle_references"}
+        assert shape.isdisjoint(keys) if spec == "embree" else shape <= set(keys), (spec, keys)
 
 
 def test_every_flag_of_every_command_is_documented(cli):
