@@ -90,7 +90,10 @@ void write_hits(const TraceResult& result, std::ostream& out) {
             fmt::format_to(std::back_inserter(line), "{},{},,{},,\n", i, int(result.occluded[i]),
                            result.occluded[i] ? "" : "-1");
         } else if (const Hit& h = result.hits[i]; h.found()) {
-            fmt::format_to(std::back_inserter(line), "{},1,{:.9g},{},{:.9g},{:.9g}\n", i, h.t, h.prim, h.u, h.v);
+            // + 0.0f writes a negative zero as 0: the value is the same,
+            // and a "-0" in a CSV reads as a difference to text tools.
+            fmt::format_to(std::back_inserter(line), "{},1,{:.9g},{},{:.9g},{:.9g}\n", i, h.t + 0.0f, h.prim, h.u + 0.0f,
+                           h.v + 0.0f);
         } else {
             fmt::format_to(std::back_inserter(line), "{},0,,-1,,\n", i);
         }

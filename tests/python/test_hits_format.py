@@ -37,6 +37,20 @@ def test_closed_form_hits_and_conventions(cli, tmp_path):
         assert (hits.prim[:4] == 0).all()
 
 
+def test_a_zero_weight_is_written_0_not_minus_0(cli, tmp_path):
+    # On the edges x = 0 (u = 0) and y = 0 (v = 0) and at the corner, from
+    # both sides: the kernels' arithmetic can round such a weight to -0.
+    mesh, rays, out = tmp_path / "tri.obj", tmp_path / "rays.csv", tmp_path / "hits.csv"
+    mesh.write_text(TRIANGLE_OBJ)
+    write_rays(rays, [(x, y, z, 0, 0, -z, 0, "inf") for x, y in [(0, 0.5), (0.5, 0), (0, 0), (0, 1), (1, 0)]
+                      for z in (1, -1)])
+    for kernel in ("mt", "wt", "mt64", "wt64"):
+        cli("trace", "--mesh", mesh, "--rays", rays, "--accel", f"brute:kernel={kernel}", "--out", out)
+        hits = read_hits(out)
+        assert hits.hit.all(), kernel
+        assert not [f for row in hits.rows for f in row if f.startswith("-0")], (kernel, out.read_text())
+
+
 def test_ties_go_to_the_lower_primitive_index(cli, tmp_path):
     # Triangles 0 and 1 share the edge x + y = 1 of the unit square (z = 0);
     # triangles 2 and 3 are one triangle at z = 0.5 listed twice. Every kernel
