@@ -35,13 +35,12 @@ TriMesh to_trimesh(const Mesh& mesh) {
     TriMesh tri;
     tri.reserve(mesh.vertices().size(), 3 * mesh.size(), mesh.size());
     for (const Vec3f& v : mesh.vertices()) tri.add_vertex(TriMesh::Point(v.x, v.y, v.z));
-    for (std::size_t f = 0; f < mesh.size(); ++f) {
+    // Zero-area triangles (a repeated vertex, collinear corners) are left
+    // out: no ray hits them, and the half-edge mesh refuses the first kind.
+    for (const std::uint32_t f : mesh.hittable_triangles()) {
         const TriangleIndices& t = mesh.indices()[f];
         const std::string corners =
             std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " + std::to_string(t[2]);
-        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
-            throw SimplifyError("triangle " + std::to_string(f) + " (" + corners +
-                                ") repeats a vertex; the decimater needs a manifold mesh without them");
         if (!tri.add_face(TriMesh::VertexHandle(int(t[0])), TriMesh::VertexHandle(int(t[1])),
                           TriMesh::VertexHandle(int(t[2])))
                  .is_valid())
@@ -87,11 +86,12 @@ Mesh from_trimesh(const TriMesh& tri) {
 Mesh simplify(const Mesh& mesh, double ratio) {
     if (!(ratio > 0 && ratio <= 1)) throw SimplifyError("ratio " + number(ratio) + " is not in (0, 1]");
     if (ratio == 1) return mesh;
-    if (mesh.empty()) throw SimplifyError("the mesh has no triangles");
+    const std::size_t hittable = mesh.size() - mesh.degenerate_count();
+    if (hittable == 0) throw SimplifyError("the mesh has no triangles of non-zero area");
 
     TriMesh tri = to_trimesh(mesh);
     const std::size_t boundary_before = boundary_edges(tri);
-    const auto target = std::size_t(std::llround(ratio * double(mesh.size())));
+    const auto target = std::size_t(std::llround(ratio * double(hittable)));
 
     OpenMesh::Decimater::DecimaterT<TriMesh> decimater(tri);
     OpenMesh::Decimater::ModQuadricT<TriMesh>::Handle quadric;
@@ -105,7 +105,7 @@ Mesh simplify(const Mesh& mesh, double ratio) {
     if (std::abs(reached - double(target)) > count_tolerance * double(target))
         throw SimplifyError("the decimater stopped at " + std::to_string(tri.n_faces()) + " triangles, " +
                             "more than 5% from the target " + std::to_string(target) + " (ratio " + number(ratio) +
-                            " of " + std::to_string(mesh.size()) + ")");
+                            " of " + std::to_string(hittable) + " of non-zero area)");
     // Legal collapses keep the topology, so this is a check, not a repair.
     if (boundary_before == 0 && boundary_edges(tri) != 0)
         throw SimplifyError("decimation opened the closed mesh (" + std::to_string(boundary_edges(tri)) +

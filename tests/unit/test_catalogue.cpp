@@ -400,8 +400,22 @@ TEST(Simplify, RejectsBadRatiosAndNamesRefusedFaces) {
     const Mesh fin({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
     const std::string refused = error_of<SimplifyError>([&] { simplify(fin, 0.5); });
     EXPECT_NE(refused.find("triangle 2"), std::string::npos) << refused;
-    const Mesh repeated({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 1, 1}});
-    EXPECT_NE(error_of<SimplifyError>([&] { simplify(repeated, 0.5); }).find("triangle 1"), std::string::npos);
+    const Mesh flat({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 1, 2}, {0, 1, 1}});
+    EXPECT_NE(error_of<SimplifyError>([&] { simplify(flat, 0.5); }).find("no triangles of non-zero area"),
+              std::string::npos);
+}
+
+TEST(Simplify, LeavesOutZeroAreaTrianglesAndDecimatesTheRest) {
+    // The generators' own degenerate= meshes: a closed sphere plus zero-area
+    // triangles with repeated or collinear corners, which the half-edge mesh
+    // refuses; the ratio applies to the triangles of non-zero area.
+    const Mesh mesh = generate("sphere", 4000, 1, {{"degenerate", "0.1"}});
+    ASSERT_GT(mesh.degenerate_count(), 300u);
+    const Mesh coarse = simplify(mesh, 0.25);
+    const double target = 0.25 * double(mesh.size() - mesh.degenerate_count());
+    EXPECT_NEAR(double(coarse.size()), target, 0.05 * target);
+    EXPECT_EQ(coarse.degenerate_count(), 0u);
+    EXPECT_TRUE(is_closed_oriented(directed_edges(coarse, all_triangles(coarse))));
 }
 
 }  // namespace
