@@ -1,9 +1,11 @@
-"""`raybench list`, `--help` on every command and `trace --stats`."""
+"""`raybench list`, `--help` on every command and on the nightly script, and `trace --stats`."""
 
 import json
+import subprocess
 
 import pytest
 
+from conftest import REPO
 from formats import read_mesh
 
 # The commands of the contract that exist so far; `--help` is checked on
@@ -54,3 +56,12 @@ def test_trace_stats_file(cli, tmp_path):
     assert stats["rays_per_second"] == pytest.approx(300 / stats["trace_seconds"], rel=1e-6)
     # Brute force stores at least the triangles themselves (9 floats each).
     assert stats["memory_bytes"] >= len(read_mesh(mesh).triangles) * 9 * 4
+
+
+def test_the_nightly_script_explains_itself_and_refuses_unknown_arguments():
+    nightly = REPO / "scripts" / "nightly"
+    r = subprocess.run(["bash", nightly, "--help"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0 and "usage: bash scripts/nightly [--quick] [--help]" in r.stdout
+    assert "[nightly]" not in r.stdout  # explained, not run
+    r = subprocess.run(["bash", nightly, "--fast"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1 and r.stderr == "nightly: unknown argument --fast (see --help)\n"
