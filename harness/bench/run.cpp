@@ -10,13 +10,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <iostream>
 #include <map>
-#include <regex>
 #include <set>
 #include <tuple>
 #include <unistd.h>
@@ -39,15 +39,6 @@
 #include "harness/trace.h"
 
 namespace raybench {
-
-Shard Shard::parse(const std::string& text) {
-    Shard s;
-    char slash = 0, extra = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &s.index, &slash, &s.count, &extra) != 3 || slash != '/' ||
-        s.count < 1 || s.index < 1 || s.index > s.count)
-        throw std::invalid_argument("--shard '" + text + "': expected i/N with 1 <= i <= N");
-    return s;
-}
 
 namespace {
 
@@ -311,8 +302,8 @@ public:
         return console_->ReportContext(context);
     }
     void ReportRuns(const std::vector<Run>& runs) override {
-        console_->ReportRuns(runs);
         json_.ReportRuns(runs);
+        if (const std::vector<Run> rows = console_rows(runs); !rows.empty()) console_->ReportRuns(rows);
     }
     void Finalize() override {
         console_->Finalize();
@@ -321,30 +312,30 @@ public:
     std::string json() const { return json_text_.str(); }
 
 private:
+    /// What the console shows of a benchmark: with repetitions their median
+    /// and spread (cv), not each of them (the file has them all); a failure
+    /// once; no counter a row cannot give (a cv of 0 / 0), and in the cv row
+    /// only the counters that vary (not the build's, measured once).
+    static std::vector<Run> console_rows(const std::vector<Run>& runs) {
+        std::vector<Run> rows;
+        for (const Run& run : runs) {
+            const bool shown = run.error_occurred            ? run.repetition_index == 0
+                               : run.run_type == Run::RT_Aggregate ? run.aggregate_name == "median" || run.aggregate_name == "cv"
+                                                                   : run.repetitions == 1;
+            if (!shown) continue;
+            Run& row = rows.emplace_back(run);
+            const bool spread = run.run_type == Run::RT_Aggregate && run.aggregate_name == "cv";
+            std::erase_if(row.counters, [spread](const auto& counter) {
+                return !std::isfinite(counter.second.value) || (spread && counter.second.value == 0);
+            });
+        }
+        return rows;
+    }
+
     benchmark::BenchmarkReporter* console_ = benchmark::CreateDefaultDisplayReporter();  // a static of the library
     benchmark::JSONReporter json_;
     std::ostringstream json_text_;
 };
-
-}  // namespace
-
-std::vector<BenchCase> select_cases(const Sweep& sweep, const std::string& filter, Shard shard, bool only_needed) {
-    std::vector<BenchCase> all = expand(sweep);
-    std::vector<BenchCase> out;
-    std::regex re;
-    try {
-        re = std::regex(filter.empty() ? ".*" : filter);
-    } catch (const std::regex_error& e) {
-        throw std::invalid_argument("--filter '" + filter + "': " + e.what());
-    }
-    for (std::size_t i = 0; i < all.size(); ++i)
-        if (int(i % std::size_t(shard.count)) == shard.index - 1 && std::regex_search(all[i].name(), re) &&
-            (!only_needed || all[i].scene->needs.admits(all[i].accel, all[i].query)))
-            out.push_back(all[i]);
-    return out;
-}
-
-namespace {
 
 nlohmann::ordered_json optional_json(const std::optional<bool>& v) {
     return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);

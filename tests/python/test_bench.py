@@ -250,6 +250,10 @@ def test_progress_goes_to_stderr_only(cli, tmp_path):
     r = cli("bench", "--config", sweep, "--filter", "bvh", "--cache", tmp_path / "cache")
     assert "[1/2 " in r.stderr and "[2/2 " in r.stderr
     assert "elapsed" not in r.stdout and "ball/400/random/bvh" in r.stdout
+    # The console shows each benchmark's median and spread, not its repetitions.
+    rows = [line.split()[0] for line in r.stdout.splitlines() if line.startswith("ball/")]
+    assert rows == [f"ball/400/random/bvh:split=sah-binned/{q}/1_{a}" for q in ("closest", "any") for a in ("median", "cv")]
+    assert "nan" not in r.stdout
 
 
 def test_simplified_meshes_are_scored_against_the_full_mesh(cli, tmp_path):
