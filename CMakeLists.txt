@@ -35,11 +35,14 @@ if(RAYBENCH_MARCH)
   add_compile_options(-march=${RAYBENCH_MARCH})
 endif()
 # The sanitizer build only runs the unit tests: -O1 with line tables keeps it
-# quick to compile on two cores (CGAL's translation unit dominates) while the
-# reports still name file and line.
+# quick to compile on two cores while the reports still name file and line.
+# The libraries are instrumented (accels/, datasets_gen/, harness/ add
+# these flags), the test code calling them is not: it is not what is under
+# test, and leaving it out shortens the build.
 set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g1")
+set(raybench_sanitize_flags "")
 if(RAYBENCH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  set(raybench_sanitize_flags -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

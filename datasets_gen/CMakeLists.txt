@@ -1,3 +1,4 @@
+add_compile_options(${raybench_sanitize_flags})  # empty unless RAYBENCH_SANITIZE (see the top level)
 add_library(datasets_gen STATIC
   mesh_io.cpp
   simplify.cpp

@@ -1,10 +1,11 @@
+add_compile_options(${raybench_sanitize_flags})  # empty unless RAYBENCH_SANITIZE (see the top level)
 # The harness as a library (so tests can drive it) plus the thin executable.
 add_library(raybench_harness STATIC
   trace.cpp
   accuracy.cpp
   context.cpp
   bench/sweep.cpp
-  bench/run.cpp
+  bench/select.cpp
   stability/cases.cpp
   stability/run.cpp
   stability/table.cpp
@@ -29,6 +30,12 @@ string(JOIN " " raybench_cxx_flags ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${rayben
 set_source_files_properties(context.cpp PROPERTIES COMPILE_DEFINITIONS
   "RAYBENCH_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";RAYBENCH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";RAYBENCH_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";RAYBENCH_CXX_FLAGS=\"${raybench_cxx_flags}\"")
 
+# Running a sweep on Google Benchmark: only the program needs it, and it is
+# the harness's slowest translation unit, so the unit tests (and their
+# sanitizer build) do without it.
+add_library(raybench_bench STATIC bench/run.cpp)
+target_link_libraries(raybench_bench PUBLIC raybench_harness)
+
 add_executable(raybench
   main.cpp
   cli/list.cpp
@@ -39,7 +46,7 @@ add_executable(raybench
   cli/simplify.cpp
   cli/stability.cpp
 )
-target_link_libraries(raybench PRIVATE raybench_harness CLI11::CLI11)
+target_link_libraries(raybench PRIVATE raybench_bench CLI11::CLI11)
 # CLI11 2.1 is header-only: GCC spends about 20 s generating its inline code
 # in every translation unit that includes it, so the commands compile as one.
 set_target_properties(raybench PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
