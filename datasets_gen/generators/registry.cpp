@@ -8,6 +8,7 @@
 
 #include "datasets_gen/generators/generator.h"
 #include "datasets_gen/generators/shape.h"
+#include "datasets_gen/memory_budget.h"
 #include "datasets_gen/random.h"
 
 namespace raybench {
@@ -113,6 +114,9 @@ Mesh generate(const std::string& name, std::size_t tris, std::uint64_t seed,
     if (tris > max_tris)
         throw GeneratorError("generator '" + name + "': --tris " + std::to_string(tris) + " is more than " +
                              std::to_string(max_tris));
+    // At most three vertices a triangle (soup), its indices and its flag.
+    if (auto shortfall = memory_shortfall(tris * (3 * sizeof(Vec3f) + sizeof(TriangleIndices) + 1)))
+        throw GeneratorError("generator '" + name + "': --tris " + std::to_string(tris) + " " + *shortfall);
     GeneratorRequest request{tris, seed, {}};
     for (const auto& [key, value] :
          resolve_params<GeneratorError>("generator '" + name + "'", info.params, ParamValues(set.begin(), set.end())))

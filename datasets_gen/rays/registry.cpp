@@ -1,6 +1,8 @@
 // The ray-kind registry and the checks every kind shares.
 #include "datasets_gen/rays/kinds.h"
 
+#include "datasets_gen/memory_budget.h"
+
 namespace raybench {
 
 const std::vector<RayKindInfo>& ray_kind_registry() {
@@ -22,6 +24,8 @@ std::vector<Ray> generate_rays(const std::string& kind, const Mesh& mesh, std::s
     if (count > max_rays)
         throw RayKindError("ray kind '" + kind + "': --count " + std::to_string(count) + " is more than " +
                            std::to_string(max_rays));
+    if (auto shortfall = memory_shortfall(count * sizeof(Ray)))
+        throw RayKindError("ray kind '" + kind + "': --count " + std::to_string(count) + " " + *shortfall);
     if (mesh.empty()) throw RayKindError("ray kind '" + kind + "': the mesh has no triangles");
     return info.make(mesh, count, seed, RayKindParams(resolved.begin(), resolved.end()));
 }

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "datasets_gen/generators/generator.h"
+#include "datasets_gen/memory_budget.h"
 #include "datasets_gen/rays/ray_kinds.h"
 
 namespace raybench {
@@ -43,6 +44,16 @@ TEST(Generators, ReachTheRequestedCountWithinTenPercent) {
             EXPECT_NEAR(double(mesh.size()), double(tris), 0.1 * double(tris)) << name << " --tris " << tris;
             EXPECT_EQ(mesh.degenerate_count(), 0u) << name << " --tris " << tris;
         }
+}
+
+TEST(MemoryBudget, RefusesWhatTheMachineCannotHoldAndSaysHowMuch) {
+    EXPECT_EQ(memory_shortfall(3'200'000'000, 1'100'000'000),
+              "needs 3.2 GB, more than the 1.1 GB of memory available");
+    EXPECT_FALSE(memory_shortfall(1'000, 1'000));
+    EXPECT_FALSE(memory_shortfall(1'000, std::nullopt));  // unknown: not refused
+    const std::optional<std::size_t> here = available_memory();
+    ASSERT_TRUE(here) << "/proc/meminfo has no MemAvailable";
+    EXPECT_GT(*here, std::size_t(1) << 24);  // this machine runs the tests in more than 16 MB
 }
 
 TEST(Generators, AreDeterministicPerSeed) {
