@@ -711,6 +711,11 @@ Mesh read_mesh(const std::string& path) {
         facets = scan_stl(file, text);
         declared.faces = facets.size();
     }
+    // A file of another kind (an image, a binary blob) often declares
+    // nothing the reader takes for a face: say what it starts with.
+    if (declared.faces == 0)
+        file.fail("no faces: nothing to trace (the file starts with " + excerpt(text.substr(0, text.find('\n')), 32) +
+                  ")");
 
     silence_openmesh();
     PolygonImporter read;
