@@ -194,7 +194,7 @@ def parser():
     m = sub.add_parser("merge", help="join the result files of a sweep's shards")
     m.add_argument("inputs", nargs="+", metavar="RESULTS.json", help="the shards' result files")
     m.add_argument("--out", required=True, help="the merged result file (written atomically)")
-    m.add_argument("--partial", action="store_true",
+    m.add_argument("--allow-partial", dest="partial", action="store_true",
                    help="merge even when shards of the sweep are missing; the merged context's shard says which")
     m.set_defaults(run=cmd_merge)
     return p

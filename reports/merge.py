@@ -69,7 +69,7 @@ def _merged_shard(paths, files, partial) -> str:
         return f"merged from {len(paths)} files"
     if not partial:
         raise ResultsError(f"shard{'s' if len(missing) > 1 else ''} {', '.join(missing)} missing: merge every shard "
-                           "of the sweep, or pass --partial to merge only these")
+                           "of the sweep, or pass --allow-partial to merge only these")
     return f"partial merge: shards {','.join(map(str, held))} of {count} ({', '.join(missing)} missing)"
 
 

@@ -1,6 +1,6 @@
 """reports merge and a sweep's shards: every shard merges in any order, a
 missing shard or one given twice is refused with one line and no output, a
-partial merge needs --partial and says so in its context (and a later merge
+partial merge needs --allow-partial and says so in its context (and a later merge
 with the missing shards completes it), and files without shards merge as
 they always did."""
 
@@ -60,12 +60,12 @@ def test_a_missing_shard_is_refused_and_nothing_written(tmp_path):
     one, _ = shards(tmp_path, 2)
     out = tmp_path / "all.json"
     refused(merge(one, "--out", out),
-            "shard 2/2 missing: merge every shard of the sweep, or pass --partial to merge only these")
+            "shard 2/2 missing: merge every shard of the sweep, or pass --allow-partial to merge only these")
     assert not out.exists()
     one, _, three, _ = shards(tmp_path, 4)
     out.write_text("the previous merge")
     refused(merge(one, three, "--out", out),
-            "shards 2/4, 4/4 missing: merge every shard of the sweep, or pass --partial to merge only these")
+            "shards 2/4, 4/4 missing: merge every shard of the sweep, or pass --allow-partial to merge only these")
     assert out.read_text() == "the previous merge"
     assert sorted(p.name for p in tmp_path.iterdir() if ".tmp" in p.name) == []
 
@@ -74,7 +74,7 @@ def test_a_shard_given_twice_is_refused_even_with_partial(tmp_path):
     one, two = shards(tmp_path, 2)
     again = write(tmp_path / "shard-1-again.json", read(one))
     out = tmp_path / "all.json"
-    for partial in ([], ["--partial"]):
+    for partial in ([], ["--allow-partial"]):
         refused(merge(one, two, again, "--out", out, *partial),
                 f"{again}: shard 1/2 is already in an earlier file ({one})")
         assert not out.exists()
@@ -86,7 +86,7 @@ def test_shards_of_different_counts_are_refused(tmp_path):
     one, _ = shards(tmp_path / "two", 2)
     _, _, three = shards(tmp_path / "three", 3)
     out = tmp_path / "all.json"
-    for partial in ([], ["--partial"]):
+    for partial in ([], ["--allow-partial"]):
         refused(merge(one, three, "--out", out, *partial),
                 f"{three}: shard 3/3, but {one} is shard 1/2: shards of different counts are not one sweep")
         assert not out.exists()
@@ -95,13 +95,13 @@ def test_shards_of_different_counts_are_refused(tmp_path):
 def test_a_partial_merge_says_so_and_completes_later(tmp_path):
     one, two, three, four = shards(tmp_path, 4)
     partial = tmp_path / "partial.json"
-    assert merge(three, one, "--partial", "--out", partial).returncode == 0
+    assert merge(three, one, "--allow-partial", "--out", partial).returncode == 0
     data = read(partial)
     assert data["context"]["shard"] == "partial merge: shards 1,3 of 4 (2/4, 4/4 missing)"
     assert names(data) == sorted(names(read(one)) + names(read(three)))
-    # Still partial with one more; complete with the last, no --partial needed.
+    # Still partial with one more; complete with the last, no --allow-partial needed.
     refused(merge(partial, two, "--out", tmp_path / "x.json"),
-            "shard 4/4 missing: merge every shard of the sweep, or pass --partial to merge only these")
+            "shard 4/4 missing: merge every shard of the sweep, or pass --allow-partial to merge only these")
     out = tmp_path / "all.json"
     assert merge(partial, four, two, "--out", out).returncode == 0
     merged = read(out)
@@ -113,7 +113,7 @@ def test_a_partial_merge_says_so_and_completes_later(tmp_path):
 
 def test_partial_with_every_shard_is_a_full_merge(tmp_path):
     out = tmp_path / "all.json"
-    assert merge(*shards(tmp_path, 2), "--partial", "--out", out).returncode == 0
+    assert merge(*shards(tmp_path, 2), "--allow-partial", "--out", out).returncode == 0
     assert read(out)["context"]["shard"] == "merged from 2 files"
 
 
