@@ -4,6 +4,7 @@ add_library(raybench_harness STATIC
   trace.cpp
   accuracy.cpp
   context.cpp
+  sha256.cpp
   bench/sweep.cpp
   bench/select.cpp
   stability/cases.cpp

@@ -202,9 +202,12 @@ def compare_files(base_path, new_path, thresholds=Thresholds(), metric=AUTO, for
                       f"CPUs '{new.context.get('cpu_model')}' vs '{base.context.get('cpu_model')}'); "
                       "timings from different machines are not comparable (--force compares them anyway)")
     new_by_name = {b.name: b for b in new.benchmarks}
-    common = [b for b in base.benchmarks if b.name in new_by_name]
+    # A scene whose mesh file changed under the same name is another scene.
+    other_mesh = {s for s, h in base.catalogue.mesh_files.items() if new.catalogue.mesh_files.get(s, h) != h}
+    common = [b for b in base.benchmarks if b.name in new_by_name and b.base_scene not in other_mesh]
     if not common:
-        raise Refused(f"{base_path} and {new_path} have no benchmark in common")
+        raise Refused(f"{base_path} and {new_path} have no benchmark in common"
+                      + (f" (scene(s) {', '.join(sorted(other_mesh))}: another mesh file)" if other_mesh else ""))
     verdicts, changes, unjudged = [], [], []
     for b in common:
         n = new_by_name[b.name]
@@ -218,7 +221,12 @@ def compare_files(base_path, new_path, thresholds=Thresholds(), metric=AUTO, for
         out.append("\n" + counter_table(changes))
     if mb != mn:
         out.append(f"\nWarning: different machines ({mb} vs {mn}), compared because of --force.")
-    only = len(base.benchmarks) + len(new.benchmarks) - 2 * len(common)
+    for scene in sorted(other_mesh):
+        out.append(f"\nWarning: scene '{scene}' is another mesh file in the two runs (SHA-256 "
+                   f"{base.catalogue.mesh_files[scene][:12]} vs {new.catalogue.mesh_files[scene][:12]}): its "
+                   "benchmarks were not compared.")
+    only = sum(b.base_scene not in other_mesh for b in base.benchmarks) + \
+        sum(b.base_scene not in other_mesh for b in new.benchmarks) - 2 * len(common)
     if only:
         out.append(f"\n{only} benchmark(s) are in only one of the files and were not compared.")
     if unjudged:

@@ -238,6 +238,7 @@ class Catalogue:
     families: tuple[str, ...] = ()
     accelerators: Mapping[str, Accelerator] = field(default_factory=dict)
     scenes: Mapping[str, Needs] = field(default_factory=dict)
+    mesh_files: Mapping[str, str] = field(default_factory=dict)  # scene -> SHA-256 of its `mesh =` file
 
     def accelerator(self, spec: str, label: str = "", counters: Mapping = {}) -> Accelerator:
         """The spec's entry, or for a spec the block does not list what the
@@ -252,12 +253,13 @@ class Catalogue:
     def merged(catalogues: Iterable[Catalogue]) -> Catalogue:
         """Several files' blocks as one: the first file's family order, then
         families only later files know; an earlier file's entry wins."""
-        families, accelerators, scenes = [], {}, {}
+        families, accelerators, scenes, mesh_files = [], {}, {}, {}
         for c in catalogues:
             families += [f for f in c.families if f not in families]
             accelerators = {**c.accelerators, **accelerators}
             scenes = {**c.scenes, **scenes}
-        return Catalogue(tuple(families), accelerators, scenes)
+            mesh_files = {**c.mesh_files, **mesh_files}
+        return Catalogue(tuple(families), accelerators, scenes, mesh_files)
 
 
 def _optional(value, kind, path, where):
@@ -286,13 +288,15 @@ def catalogue(data: Mapping, path: str) -> Catalogue:
             spec, str(a.get("canonical") or spec), a["family"],
             *(_optional(a.get(k), t, path, where + k) for k, t in
               (("in_house", bool), ("watertight", bool), ("kernel", str), ("robust", bool))))
-    scenes = {}
+    scenes, mesh_files = {}, {}
     for scene, s in _object(block, "scenes", path).items():
         needs = s.get("needs", {}) if isinstance(s, dict) else None
         if not isinstance(needs, dict):
             raise ResultsError(f"{path}: {BLOCK}.scenes['{scene}'].needs must be an object")
         scenes[scene] = _needs(needs, f"{path}: {BLOCK}.scenes['{scene}'].needs")
-    return Catalogue(tuple(families), accelerators, scenes)
+        if "mesh_sha256" in s:
+            mesh_files[scene] = _optional(s["mesh_sha256"], str, path, f"scenes['{scene}'].mesh_sha256")
+    return Catalogue(tuple(families), accelerators, scenes, mesh_files)
 
 
 def _object(block, key, path):

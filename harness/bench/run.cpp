@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <iostream>
 #include <map>
@@ -36,6 +37,7 @@
 #include "harness/bench/machine_load.h"
 #include "harness/bench/sweep.h"
 #include "harness/context.h"
+#include "harness/sha256.h"
 #include "harness/trace.h"
 
 namespace raybench {
@@ -294,6 +296,11 @@ private:
 class ConsoleAndJson final : public benchmark::BenchmarkReporter {
 public:
     ConsoleAndJson() {
+        // Google Benchmark prints its context block (CPU, caches, load,
+        // warnings about its own build) on the error stream: with the table
+        // on stdout it is read with the numbers, and stderr keeps only
+        // raybench's progress and errors.
+        console_->SetErrorStream(&std::cout);
         json_.SetOutputStream(&json_text_);
         json_.SetErrorStream(&std::cerr);
     }
@@ -365,6 +372,13 @@ nlohmann::ordered_json raybench_block(const Sweep& sweep, const std::vector<Benc
         if (scene.needs.max_error) needs["max_error"] = *scene.needs.max_error;
         if (scene.needs.rays) needs["rays"] = *scene.needs.rays;
         scenes[scene.name] = {{"needs", needs}};
+        // A mesh file is named by its contents: one replaced under the same
+        // path is another scene, and the reports must not compare the two.
+        if (!scene.mesh.empty()) {
+            std::ifstream in(scene.mesh, std::ios::binary);
+            const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+            if (in) scenes[scene.name]["mesh_sha256"] = sha256_hex(bytes);  // else its benchmarks fail
+        }
     }
     block["families"] = families;
     block["accelerators"] = accels;

@@ -2,8 +2,6 @@
 // compile).
 #include "harness/bench/sweep.h"
 
-#include <openssl/evp.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -14,22 +12,10 @@
 #include "accels/spec.h"
 #include "datasets_gen/generators/generator.h"
 #include "datasets_gen/rays/ray_kinds.h"
+#include "harness/sha256.h"
 
 namespace raybench {
 namespace {
-
-std::string sha256_hex(const std::string& bytes) {
-    unsigned char digest[EVP_MAX_MD_SIZE];
-    unsigned int len = 0;
-    EVP_Digest(bytes.data(), bytes.size(), digest, &len, EVP_sha256(), nullptr);
-    std::string hex;
-    for (unsigned i = 0; i < len; ++i) {
-        static const char* digits = "0123456789abcdef";
-        hex += digits[digest[i] >> 4];
-        hex += digits[digest[i] & 15];
-    }
-    return hex;
-}
 
 /// Builds "sweep.toml:12: message" errors from a node's position.
 class Reporter {

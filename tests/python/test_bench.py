@@ -2,13 +2,15 @@
 Google Benchmark's JSON schema, accuracy counters, shards, merge refusals,
 and Google Benchmark's own tools/compare.py reading raybench's results."""
 
+import hashlib
 import json
-import resource
-import signal
 import re
+import resource
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -254,6 +256,9 @@ def test_progress_goes_to_stderr_only(cli, tmp_path):
     rows = [line.split()[0] for line in r.stdout.splitlines() if line.startswith("ball/")]
     assert rows == [f"ball/400/random/bvh:split=sah-binned/{q}/1_{a}" for q in ("closest", "any") for a in ("median", "cv")]
     assert "nan" not in r.stdout
+    # Google Benchmark's context is stated beside its table; stderr has only
+    # raybench's own progress lines.
+    assert "Run on (" in r.stdout and all(line.startswith(("[", "done")) for line in r.stderr.splitlines()), r.stderr
 
 
 def test_simplified_meshes_are_scored_against_the_full_mesh(cli, tmp_path):
@@ -332,9 +337,10 @@ def test_a_signal_leaves_the_old_results_and_no_temporary_file(raybench_bin, tmp
     bench = subprocess.Popen([raybench_bin, "bench", "--config", tmp_path / "long.toml", "--out", out,
                               "--cache", tmp_path / "cache"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                              text=True, preexec_fn=lambda: signal.signal(sig, signal.SIG_DFL))
-    for line in bench.stderr:  # stopped once timing has begun
-        if line.startswith("[2/"):
+    for line in bench.stderr:  # stopped once the scenes are made and the first benchmark has begun
+        if line.startswith("[1/"):
             break
+    time.sleep(0.5)
     bench.send_signal(sig)
     bench.communicate(timeout=60)
     assert bench.returncode == -sig
@@ -387,3 +393,21 @@ def test_a_failing_scene_is_reported_first_and_the_others_are_kept(cli, tmp_path
     assert kept == {"ball/400/random/bvh:split=sah-binned/closest/1", "ball/400/random/bvh:split=sah-binned/any/1"}
     summary = reports_cli("table", out, "--baseline", "bvh:split=sah-binned", ok=False)
     assert summary.returncode == 0 and "'gone/0/random/bvh:split=sah-binned/closest/1' failed" in summary.stderr
+
+
+def test_a_replaced_mesh_file_is_another_scene_to_compare(cli, tmp_path):
+    sweep = ('[run]\naccels = ["bvh:split=sah-binned"]\nqueries = ["closest"]\nrepetitions = 2\nmin_time = 0.01\n\n'
+             '[[scene]]\nname = "ball"\ngenerator = "sphere"\ntris = 400\nray_count = 300\n\n'
+             '[[scene]]\nname = "file"\nmesh = "m.ply"\nray_count = 300\n')
+    mesh = tmp_path / "m.ply"
+    runs = []
+    for i, generator in enumerate(["sphere", "torus"]):
+        cli("gen", generator, "--tris", 400, "--out", mesh)
+        runs.append(tmp_path / f"run{i}.json")
+        data = run_bench(cli, tmp_path, sweep, name=runs[-1].name)
+        assert data["raybench"]["scenes"]["file"]["mesh_sha256"] == hashlib.sha256(mesh.read_bytes()).hexdigest()
+        assert "mesh_sha256" not in data["raybench"]["scenes"]["ball"]
+    r = reports_cli("compare", *runs, ok=False)
+    assert "scene 'file' is another mesh file in the two runs" in r.stdout, r.stdout
+    compared = [line for line in r.stdout.splitlines() if line.startswith("| ") and "/random/" in line]
+    assert compared and all(line.startswith("| ball/") for line in compared), r.stdout
