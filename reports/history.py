@@ -20,7 +20,7 @@ from .compare import (Thresholds, counter_changes, counter_table, has_regression
                       markdown_table, power_note, summary)
 from .model import (AUTO, WRONG_ANSWERS, Catalogue, Results, compiled_commit, finite_number, load_results, parse_name,
                     write_atomically)
-from .page import e, page, save_figure, sortable_table
+from .page import COUNT, TEXT, e, page, save_figure, sortable_table
 from .plots.panels import figure_legend, group_by, panels
 from .style import Palette
 
@@ -397,8 +397,8 @@ def _history_page(db, folder: Path, described: Catalogue) -> str:
                             "most noise-resistant metric recorded (Mann-Whitney p &lt; 0.05, beyond every earlier "
                             "run's median), more wrong answers, or a slower build or larger structure.</p>"
                             f"<img src=\"history-{i}.png\" alt=\"history of machine {e(machine)}\">")
-            body.append(sortable_table([("run", True), ("date", False), ("commit", False), ("sweep SHA-256 (start)", False),
-                                        ("file", False)], runs, f"runs-{i}"))
+            body.append(sortable_table([("run", COUNT), ("date", TEXT), ("commit", TEXT), ("sweep SHA-256 (start)", TEXT),
+                                        ("file", TEXT)], runs, f"runs-{i}"))
     finally:
         conn.close()
     return page("raybench history", "\n".join(body))

@@ -18,7 +18,7 @@ from . import plots
 from .compare import Thresholds, load_note
 from .history import NothingCompared, check_run, history_page
 from .model import Catalogue, load_all
-from .page import e, page, save_figure, sortable_table
+from .page import COUNT, NUMBER, TEXT, e, page, save_figure, sortable_table
 from .stability import write_stability_page
 from .style import Palette
 
@@ -58,17 +58,18 @@ def context_table(results):
 
 
 BENCHMARK_COLUMNS = [
-    ("scene", False), ("triangles", True), ("rays", False), ("spec", False), ("query", False), ("threads", True),
-    ("median time (ms)", True), ("repetitions", True), ("rays/s", True), ("build (s)", True), ("memory (MiB)", True),
-    ("bytes/triangle", True), ("nodes/ray", True), ("triangles/ray", True), ("SAH cost", True),
-    ("error rate", True), ("max rel. t error", True), ("p99 rel. t error", True),
+    ("scene", TEXT), ("triangles", COUNT), ("ray kind", TEXT), ("spec", TEXT), ("query", TEXT), ("threads", COUNT),
+    ("median time of a pass over all rays (ms)", NUMBER), ("repetitions", COUNT), ("Mrays/s", NUMBER),
+    ("build (s)", NUMBER), ("memory (MiB)", NUMBER), ("bytes/triangle", NUMBER), ("nodes/ray", NUMBER),
+    ("triangles/ray", NUMBER), ("SAH cost", NUMBER), ("error rate", NUMBER), ("max rel. t error", NUMBER),
+    ("p99 rel. t error", NUMBER),
 ]
 
 
 def benchmark_row(b):
-    mem = b.counter("memory_bytes")
+    mem, rate = b.counter("memory_bytes"), b.counter("rays_per_second")
     return [b.scene, b.triangles, b.rays, b.spec, b.query, b.threads, b.median_ms, len(b.real_time_ms),
-            b.counter("rays_per_second"), b.counter("build_seconds"), None if mem is None else mem / 2**20,
+            None if rate is None else rate / 1e6, b.counter("build_seconds"), None if mem is None else mem / 2**20,
             b.counter("bytes_per_triangle"), b.counter("nodes_per_ray"), b.counter("tris_per_ray"),
             b.counter("sah_cost"), b.error_rate, b.counter("max_rel_t_error"), b.counter("p99_rel_t_error")]
 
@@ -143,8 +144,8 @@ def verdict_section(results, history_db) -> str:
                     + [[x.verdict, x.name, x.counter, x.base, x.new, (x.new / x.base - 1) * 100 if x.base else None]
                        for x in c.changes])
             if rows:
-                body.append(sortable_table([("verdict", False), ("benchmark", False), ("metric or counter", False),
-                                            ("earlier median", True), ("this run", True), ("change (%)", True)],
+                body.append(sortable_table([("verdict", TEXT), ("benchmark", TEXT), ("metric or counter", TEXT),
+                                            ("earlier median", NUMBER), ("this run", NUMBER), ("change (%)", NUMBER)],
                                            rows, "verdicts"))
             if c.short:
                 body.append(f"<p class=\"note\">{c.short} benchmark(s) are in fewer than "

@@ -42,7 +42,9 @@ document.querySelectorAll("table.sortable").forEach(function (table) {
       var body = table.tBodies[0], rows = Array.from(body.rows);
       var key = function (r) { var c = r.cells[col]; return c.dataset.v !== undefined ? parseFloat(c.dataset.v) : c.textContent; };
       rows.sort(function (a, b) {
-        var x = key(a), y = key(b), d = typeof x === "number" ? (isNaN(x) - isNaN(y)) || x - y : String(x).localeCompare(y);
+        var x = key(a), y = key(b);
+        if (typeof x === "number" && isNaN(x) !== isNaN(y)) return isNaN(x) ? 1 : -1;  // blanks last, either way
+        var d = typeof x === "number" ? x - y : String(x).localeCompare(y);
         return asc ? d : -d;
       });
       rows.forEach(function (r) { body.appendChild(r); });
@@ -59,15 +61,21 @@ def page(title, body):
             f"<style>{STYLE}</style></head>\n<body>\n{body}\n<script>{SORT_JS}</script>\n</body></html>\n")
 
 
+# How a sortable table shows a column: TEXT as it is, a number with four
+# significant digits, a count in full with thousands separators.
+TEXT, NUMBER, COUNT = None, "{:.4g}", "{:,.0f}"
+
+
 def sortable_table(columns, rows, table_id):
-    """columns: [(title, is_number)]; rows: lists of values (numbers as floats or None)."""
+    """columns: [(title, TEXT | NUMBER | COUNT)]; rows: lists of values
+    (numbers as floats or None, which shows blank and sorts last)."""
     head = "".join(f"<th class=\"sort\">{e(t)}</th>" for t, _ in columns)
     body = []
     for row in rows:
         cells = []
-        for (_, numeric), v in zip(columns, row):
-            if numeric:
-                shown = "" if v is None else f"{v:.4g}"
+        for (_, shown_as), v in zip(columns, row):
+            if shown_as is not TEXT:
+                shown = "" if v is None else shown_as.format(v)
                 cells.append(f"<td class=\"num\" data-v=\"{'NaN' if v is None else repr(float(v))}\">{shown}</td>")
             else:
                 cells.append(f"<td>{e(str(v))}</td>")

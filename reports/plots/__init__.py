@@ -50,7 +50,8 @@ ALL = [
          f"Speed divided by {BASELINE}'s on the same scene, size, query and threads; above 1 is faster.",
          f"a sweep that includes {BASELINE} (scripts/sweeps/quick.toml, nightly.toml, full.toml)"),
     Plot("build_time", "Build time", build.build_time,
-         "Build time against triangle count (log-log); the legend gives the least-squares exponent k of N^k.",
+         "Build time against triangle count (log-log); the legend gives the exponent k of N^k: the slope through "
+         "two sizes, or the least-squares slope over more.",
          "any sweep; the exponent needs two or more sizes (scripts/sweeps/nightly.toml, full.toml)"),
     Plot("bytes_per_triangle", "Memory", memory.bytes_per_triangle,
          "Bytes per triangle: the structure plus the triangles it keeps.",

@@ -20,11 +20,13 @@ def build_time(benchmarks, palette):
         for spec, sbs in group_by(bs, lambda b: b.spec).items():
             pts = sorted((b.triangles, b.counter("build_seconds")) for b in sbs)
             k = loglog_fit(*zip(*pts))
-            label = spec if k is None else f"{spec}  (∝ N^{k:.2f})"
+            # Two sizes give a slope through them, not a fit: say which.
+            how = "through 2 sizes" if len(pts) == 2 else f"least squares over {len(pts)} sizes"
+            label = spec if k is None else f"{spec}  (∝ N^{k:.2f}, {how})"
             ax.plot(*zip(*pts), label=label, **palette(spec))
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_title(f"{scene}: build time (exponent = least-squares slope in log-log)", fontsize="medium")
+        ax.set_title(f"{scene}: build time (the exponent is the log-log slope)", fontsize="medium")
         ax.set_xlabel("triangles N")
         ax.set_ylabel("build time (s)")
         ax.grid(True, which="both", alpha=0.3)

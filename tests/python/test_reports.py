@@ -172,9 +172,17 @@ def test_throughput_and_ratio_to_embree(figures, results_file):
 def test_build_exponent_in_legend(figures):
     fig = figures["build_time"]
     for label in lines(fig):
-        spec, k = re.fullmatch(r"(.*)  \(∝ N\^(-?[\d.]+)\)", label).groups()
+        spec, k = re.fullmatch(r"(.*)  \(∝ N\^(-?[\d.]+), least squares over 3 sizes\)", label).groups()
         # 1e-6 N^k exactly, measured against the actual count N - 2: the slope is k within rounding.
         assert float(k) == pytest.approx(SPECS[spec][2], abs=0.011), label
+
+
+def test_an_exponent_through_two_sizes_says_so(tmp_path):
+    path = write(tmp_path / "two.json", make_results(reps=1, noise=0.0, tris=[1000, 100000], threads=(1,)))
+    runs, bs = load_all([path])
+    fig = next(p for p in plots.ALL if p.id == "build_time").make(bs, Palette.of(bs, runs[0].catalogue.families))
+    labels = list(lines(fig))
+    assert labels and all(label.endswith(", through 2 sizes)") for label in labels), labels
 
 
 def test_kdtree_median_vs_mom(figures):
@@ -274,16 +282,32 @@ def test_html_opens_without_console_errors(report, tmp_path):
     assert console_errors(r.stderr), r.stderr[-2000:]
 
 
-def test_table_sorts_on_click(report):
+def sorted_column(report, col, clicks):
+    """Column `col` (from 1) of the benchmark table after `clicks` clicks on its header, as shown and as data-v."""
     page = report / "sorted.html"
-    col = 9  # rays/s
-    page.write_text((report / "index.html").read_text().replace(
-        "</body>", f"<script>document.querySelector('#all-benchmarks th:nth-child({col})').click();</script></body>"))
+    click = f"document.querySelector('#all-benchmarks th:nth-child({col})').click();"
+    page.write_text((report / "index.html").read_text().replace("</body>", f"<script>{click * clicks}</script></body>"))
     dom = chromium("--dump-dom", page.as_uri()).stdout
     rows = re.findall(r"<tr>(.*?)</tr>", dom.split("id=\"all-benchmarks\"")[1].split("<tbody>")[1])
-    values = [float(re.findall(r"<td[^>]*?(?:data-v=\"([^\"]*)\")?>", row)[col - 1]) for row in rows]
+    cells = [re.findall(r"<td[^>]*?(?:data-v=\"([^\"]*)\")?>([^<]*)</td>", row)[col - 1] for row in rows]
+    return [float(v) for v, _ in cells], [shown for _, shown in cells]
+
+
+def test_table_sorts_on_click(report):
+    values, shown = sorted_column(report, 9, 1)  # Mrays/s
     assert len(values) == len(SPECS) * len(TRIS) * 4
     assert values == sorted(values)
+    assert all(float(s) == pytest.approx(v, rel=1e-3) and v < 1e3 for s, v in zip(shown, values))  # in millions
+
+
+def test_blank_cells_sort_last_both_ways_and_counts_show_in_full(report):
+    for clicks, descending in ((1, False), (2, True)):
+        values, shown = sorted_column(report, 13, clicks)  # nodes/ray: blank for the engines
+        known = [v for v in values if not math.isnan(v)]
+        assert 0 < len(known) < len(values) and values[:len(known)] == sorted(known, reverse=descending)
+        assert all(s == "" for s in shown[len(known):])
+    _, triangles = sorted_column(report, 2, 1)
+    assert all(re.fullmatch(r"\d{1,3}(,\d{3})*", t) for t in triangles), triangles
 
 
 def test_every_flag_of_every_reports_command_is_documented():
