@@ -48,7 +48,10 @@ class CounterChange:
 
 @dataclass(frozen=True)
 class Thresholds:
-    speed: float = 0.05  # relative change of the metric's median
+    # Relative change of the metric's median; asv's default factor is 1.1 too.
+    # At 5% a run beside a busy process was flagged once (+5.9% on the
+    # ratio, p = 1.6e-6) against a history of runs made minutes apart.
+    speed: float = 0.10
     alpha: float = 0.05  # significance level of the MWU test
     build: float = 1.0  # relative change of build_seconds: a single build's wall time, noisy
     memory: float = 0.05  # relative change of memory_bytes

@@ -393,8 +393,8 @@ def _history_page(db, folder: Path, described: Catalogue) -> str:
                 fig = history_figure(series, palette)
                 save_figure(fig, folder, f"history-{i}")
                 body.append("<p class=\"caption\">Median rays per second per run; X marks a regression against its "
-                            "10 earlier runs, as <code>history check</code> finds them: slower by over 5% on the "
-                            "most noise-resistant metric recorded (Mann-Whitney p &lt; 0.05, beyond every earlier "
+                            "10 earlier runs, as <code>history check</code> finds them: slower by over "
+                            f"{Thresholds().speed:.0%} on the most noise-resistant metric recorded (Mann-Whitney p &lt; 0.05, beyond every earlier "
                             "run's median), more wrong answers, or a slower build or larger structure.</p>"
                             f"<img src=\"history-{i}.png\" alt=\"history of machine {e(machine)}\">")
             body.append(sortable_table([("run", COUNT), ("date", TEXT), ("commit", TEXT), ("sweep SHA-256 (start)", TEXT),
