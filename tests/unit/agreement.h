@@ -28,14 +28,30 @@ inline bool hits_agree(const Hit& a, const Hit& b, float rel_t_tolerance) {
     return std::abs(a.t - b.t) <= rel_t_tolerance * std::max(std::abs(a.t), std::abs(b.t));
 }
 
+/// The rays whose closest hits disagree, from answers already traced (a
+/// reference traced once serves several candidates).
+inline std::vector<Disagreement> closest_disagreements(std::span<const Hit> got, std::span<const Hit> expected,
+                                                       float rel_t_tolerance = 1e-4f) {
+    std::vector<Disagreement> out;
+    for (std::size_t i = 0; i < got.size(); ++i)
+        if (!hits_agree(expected[i], got[i], rel_t_tolerance)) out.push_back({i, expected[i], got[i]});
+    return out;
+}
+
 inline std::vector<Disagreement> closest_disagreements(const Accelerator& candidate, const Accelerator& reference,
                                                        std::span<const Ray> rays, float rel_t_tolerance = 1e-4f) {
     std::vector<Hit> got(rays.size()), expected(rays.size());
     candidate.intersect(rays, got);
     reference.intersect(rays, expected);
-    std::vector<Disagreement> out;
-    for (std::size_t i = 0; i < rays.size(); ++i)
-        if (!hits_agree(expected[i], got[i], rel_t_tolerance)) out.push_back({i, expected[i], got[i]});
+    return closest_disagreements(got, expected, rel_t_tolerance);
+}
+
+/// Rays where `occluded` differs, from answers already traced.
+inline std::vector<std::size_t> any_disagreements(std::span<const std::uint8_t> got,
+                                                  std::span<const std::uint8_t> expected) {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < got.size(); ++i)
+        if (got[i] != expected[i]) out.push_back(i);
     return out;
 }
 
@@ -45,10 +61,7 @@ inline std::vector<std::size_t> any_disagreements(const Accelerator& candidate, 
     std::vector<std::uint8_t> got(rays.size()), expected(rays.size());
     candidate.occluded(rays, got);
     reference.occluded(rays, expected);
-    std::vector<std::size_t> out;
-    for (std::size_t i = 0; i < rays.size(); ++i)
-        if (got[i] != expected[i]) out.push_back(i);
-    return out;
+    return any_disagreements(got, expected);
 }
 
 /// Distance, in double precision, from the segment of `ray` between t = 0 and

@@ -137,15 +137,16 @@ TEST_P(BvhAgreement, MatchesBruteForce) {
     // must not (the build forbids FMA contraction, so every kernel computes
     // the same bits wherever it is inlined).
     const Answers& expected = brute_answers(mesh_name, kernel, rays);
-    const auto reference = make_accelerator("brute:kernel=mt64", mesh);
+    const Answers& exact = brute_answers(mesh_name, "mt64", rays);  // traced once for both traversals
     for (const char* robust : {"1", "0"}) {
         const auto bvh = make_accelerator("bvh:" + options + ",robust=" + robust, mesh);
-        expect_identical(expected, answers(*bvh, rays), rays, bvh->spec());
+        const Answers got = answers(*bvh, rays);
+        expect_identical(expected, got, rays, bvh->spec());
         // Against the double-precision reference: only edge-grazing rays differ.
-        const auto diffs = closest_disagreements(*bvh, *reference, rays);
+        const auto diffs = closest_disagreements(got.hits, exact.hits);
         EXPECT_LE(diffs.size(), rays.size() / 100) << bvh->spec();
         expect_only_edge_disagreements(mesh, rays, diffs, 1e-4 * mesh.bounds().diagonal());
-        EXPECT_LE(any_disagreements(*bvh, *reference, rays).size(), rays.size() / 100) << bvh->spec();
+        EXPECT_LE(any_disagreements(got.occluded, exact.occluded).size(), rays.size() / 100) << bvh->spec();
     }
 }
 
