@@ -46,12 +46,12 @@ std::string cell(const CaseOutcome& o) {
 
 void print_stability_table(const StabilityReport& report, std::ostream& out) {
     const std::size_t n = report.configurations.size();
-    out << fmt::format("Errors per case and configuration (leaks + false hits + wrong primitives; . = none), "
-                       "size {}\n\n{:<25}", report.size, "case");
+    out << fmt::format("Errors per case and configuration (leaks + false hits + wrong primitives; . = none) "
+                       "among the case's rays, size {}\n\n{:<25} {:>7}", report.size, "case", "rays");
     for (std::size_t k = 0; k < n; ++k) out << fmt::format("{:>5}", fmt::format("c{}", k + 1));
     out << "\n";
     for (const CaseReport& c : report.cases) {
-        out << fmt::format("{:<4} {:<20}", c.info->id, c.info->name);
+        out << fmt::format("{:<4} {:<20} {:>7}", c.info->id, c.info->name, c.rays);
         for (const CaseOutcome& o : c.outcomes) out << fmt::format("{:>5}", cell(o));
         out << "\n";
     }

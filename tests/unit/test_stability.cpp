@@ -6,10 +6,15 @@
 // ends are included).
 #include <gtest/gtest.h>
 
+#include <iterator>
+#include <map>
 #include <set>
+#include <sstream>
+#include <vector>
 
 #include "accels/spec.h"
 #include "harness/stability/run.h"
+#include "harness/stability/table.h"
 
 namespace raybench {
 namespace {
@@ -43,6 +48,27 @@ TEST(Stability, EveryCaseRunsOnEveryConfiguration) {
         }
     }
     EXPECT_EQ(items.size(), 14u) << "every item of the catalogue has a case";
+}
+
+TEST(Stability, TheTextTableGivesEachCaseItsRays) {
+    const StabilityReport& report = small_report();
+    std::ostringstream text;
+    print_stability_table(report, text);
+    // A case's row: its id, its name, its rays, then one cell per configuration.
+    std::map<std::string, std::vector<std::string>> rows;
+    std::istringstream lines(text.str());
+    for (std::string line; std::getline(lines, line);) {
+        std::istringstream words(line);
+        std::vector<std::string> row{std::istream_iterator<std::string>(words), {}};
+        if (!row.empty()) rows.emplace(row[0], row);
+    }
+    for (const CaseReport& c : report.cases) {
+        const auto it = rows.find(c.info->id);
+        ASSERT_NE(it, rows.end()) << c.info->id << "\n" << text.str();
+        ASSERT_EQ(it->second.size(), 3 + report.configurations.size()) << c.info->id;
+        EXPECT_EQ(it->second[1], c.info->name);
+        EXPECT_EQ(it->second[2], std::to_string(c.rays)) << c.info->id;
+    }
 }
 
 TEST(Stability, TheReferenceMeetsEveryConstructedAnswer) {
