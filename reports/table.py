@@ -23,11 +23,8 @@ def _rate(b):
 
 
 def _names(entry, wanted: str) -> bool:
-    """Whether a benchmark's structure is `wanted` as a user may spell it:
-    the spec as the sweep wrote it, or the family with a subset of the
-    canonical parameters (`embree` names `embree:quality=medium,...`)."""
-    if entry.spec == wanted:
-        return True
+    """Whether a benchmark's structure fits `wanted`: its family with a
+    subset of the canonical parameters (`embree` fits `embree:quality=medium,...`)."""
     family, _, tail = wanted.partition(":")
     given = dict(kv.split("=", 1) for kv in tail.split(",") if "=" in kv)
     return entry.family == family and given.items() <= entry.params.items()
@@ -35,7 +32,10 @@ def _names(entry, wanted: str) -> bool:
 
 def _baseline_of(path, group, specs, baseline):
     """The spec of `specs` (spec -> query -> Benchmark) that `baseline`
-    names, None if none does; refuses a name that fits several."""
+    names: the one spelled so, else the only one it fits; None if none
+    fits; refuses a name that fits several."""
+    if baseline in specs:  # `embree:quality=medium` also fits `embree:quality=medium,robust=1`
+        return baseline
     named = [spec for spec, queries in specs.items() if _names(next(iter(queries.values())), baseline)]
     if len(named) > 1:
         raise ResultsError(f"{path}: --baseline '{baseline}' names {len(named)} structures of {group}: "

@@ -70,6 +70,24 @@ def test_the_baseline_is_named_by_its_parameters_not_its_spelling(results_file):
     assert code == 2 and "embree:quality=low" in err
 
 
+def test_the_spelled_spec_wins_over_one_it_also_fits(tmp_path):
+    # `embree:quality=medium` fits the robust variant's parameters too: the
+    # spec spelled so is the baseline, and the bare family fits both.
+    data = make_results(reps=3, noise=0.0, tris=[10000], threads=(1,),
+                        specs=["bvh:split=sah-binned", "embree:quality=medium"])
+    robust = "embree:quality=medium,robust=1"
+    data["benchmarks"] += [{**e, "name": e["name"].replace("embree:quality=medium", robust),
+                            "run_name": e["run_name"].replace("embree:quality=medium", robust),
+                            "label": "embree:quality=medium,robust=1,api=single"}
+                           for e in data["benchmarks"] if "embree" in e["name"]]
+    path = write(tmp_path / "r.json", data)
+    code, text, err = table(path)
+    assert code == 0 and "ratios to `embree:quality=medium`" in text, err
+    assert rows(text)["embree:quality=medium"][0][2] == "1.00×"
+    code, _, err = table(path, "--baseline", "embree")
+    assert code == 2 and "names 2 structures" in err and robust in err
+
+
 def test_a_scene_without_the_baseline_has_no_ratios_and_the_others_do(tmp_path):
     data = make_results(reps=3, noise=0.0, tris=[10000], threads=(1,),
                         specs=["bvh:split=sah-binned", "embree:quality=medium"])
