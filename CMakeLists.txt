@@ -34,6 +34,15 @@ add_compile_options(-ffp-contract=off)
 if(RAYBENCH_MARCH)
   add_compile_options(-march=${RAYBENCH_MARCH})
 endif()
+# valgrind, which counts the instructions of `bench --instructions`, emulates
+# no AVX-512: a build for it leaves AVX-512 out. The timed build keeps it:
+# raybench's own SIMD code is written for 4 and 8 lanes, but GCC's use of
+# AVX-512's registers and masks still gains it 5-13% on an AVX-512 Xeon
+# (PERFORMANCE.md, "AVX-512").
+option(RAYBENCH_AVX512 "Let the compiler use AVX-512 where RAYBENCH_MARCH has it (valgrind cannot run such a build)" ON)
+if(NOT RAYBENCH_AVX512)
+  add_compile_options(-mno-avx512f)
+endif()
 # The sanitizer build only runs the unit tests: -O1 with line tables keeps it
 # quick to compile on two cores while the reports still name file and line.
 # The libraries are instrumented (accels/, datasets_gen/, harness/ add

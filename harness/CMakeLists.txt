@@ -34,7 +34,7 @@ set_source_files_properties(context.cpp PROPERTIES COMPILE_DEFINITIONS
 # Running a sweep on Google Benchmark: only the program needs it, and it is
 # the harness's slowest translation unit, so the unit tests (and their
 # sanitizer build) do without it.
-add_library(raybench_bench STATIC bench/run.cpp)
+add_library(raybench_bench STATIC bench/run.cpp bench/instructions.cpp)
 target_link_libraries(raybench_bench PUBLIC raybench_harness)
 
 add_executable(raybench

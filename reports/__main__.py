@@ -26,7 +26,8 @@ def cmd_build(args):
 
 
 def thresholds(args) -> Thresholds:
-    return Thresholds(args.threshold, args.alpha, args.build_threshold, args.memory_threshold, args.prediction)
+    return Thresholds(args.threshold, args.alpha, args.build_threshold, args.memory_threshold, args.prediction,
+                      instructions=args.instructions_threshold)
 
 
 def cmd_compare(args):
@@ -137,13 +138,17 @@ def parser():
         if metric:
             sp.add_argument("--metric", choices=METRIC_CHOICES, default="auto",
                             help="what speed is judged on: wall, cpu (tracing threads' CPU time), ratio (to the "
-                                 "sweep's baseline traced interleaved), auto (ratio, else cpu, else wall: the default)")
+                                 "sweep's baseline traced interleaved), instructions (per ray, from bench "
+                                 "--instructions), auto (instructions, else ratio, else cpu, else wall: the default)")
         sp.add_argument("--threshold", type=fraction, default=t.speed, help=f"relative slowdown that counts ({t.speed})")
         sp.add_argument("--alpha", type=fraction, default=t.alpha, help=f"significance level of the MWU test ({t.alpha})")
         sp.add_argument("--build-threshold", type=nonnegative, default=t.build,
                         help=f"relative increase of build_seconds that counts ({t.build})")
         sp.add_argument("--memory-threshold", type=nonnegative, default=t.memory,
                         help=f"relative increase of memory_bytes that counts ({t.memory})")
+        sp.add_argument("--instructions-threshold", type=nonnegative, default=t.instructions,
+                        help="relative change of an instruction count (per ray traced, per triangle built) that "
+                             f"counts ({t.instructions})")
         sp.add_argument("--prediction", type=fraction, default=t.prediction,
                         help="against a history of 3 or more runs: a change must also leave this one-sided "
                              f"prediction interval of their medians ({t.prediction})")

@@ -17,7 +17,7 @@ from typing import Mapping, Sequence
 from scipy.stats import mannwhitneyu
 from scipy.stats import t as student_t
 
-from .model import AUTO, METRICS, WRONG_ANSWERS, Benchmark, finite_number, load_results, metric_samples, resolve_metric
+from .model import AUTO, DETERMINISTIC, METRICS, WRONG_ANSWERS, Benchmark, finite_number, load_results, metric_samples, resolve_metric
 
 METRIC_CHOICES = (AUTO, *METRICS)
 
@@ -56,6 +56,10 @@ class Thresholds:
     build: float = 1.0  # relative change of build_seconds: a single build's wall time, noisy
     memory: float = 0.05  # relative change of memory_bytes
     prediction: float = 0.999  # against a history: a change must leave this prediction interval of its runs
+    # Relative change of a deterministic count (model.DETERMINISTIC, and the
+    # build's instructions): the same binary repeats it exactly, so any
+    # change is the code's; below 1% it is not worth a person's look.
+    instructions: float = 0.01
     history_runs: int = 3  # earlier runs a history needs before its spread, and so speed, can be judged
 
 
@@ -89,9 +93,12 @@ def judge(name, metric, base, new, t: Thresholds, base_medians=None) -> Verdict 
         n, mean = len(medians), statistics.mean(medians)
         half_width = student_t.ppf(t.prediction, n - 1) * statistics.stdev(medians) * math.sqrt(1 + 1 / n)
         low, high = min(low, mean - half_width), max(high, mean + half_width)
-    significant = p < t.alpha
-    verdict = ("regression" if significant and change > t.speed and new_median > high else
-               "improvement" if significant and change < -t.speed and new_median < low else "same")
+    significant, threshold = p < t.alpha, t.speed
+    if metric in DETERMINISTIC:
+        # Repetitions repeat one count: nothing to test, only the size.
+        significant, threshold, p = True, t.instructions, math.nan
+    verdict = ("regression" if significant and change > threshold and new_median > high else
+               "improvement" if significant and change < -threshold and new_median < low else "same")
     return Verdict(name, metric, base_median, new_median, len(base), len(new), p, change, verdict)
 
 
@@ -112,14 +119,19 @@ def judge_benchmark(name, earlier: Sequence[list[Mapping]], new: list[Mapping], 
 
 def counter_changes(name, earlier: Sequence[Mapping], new: Mapping, t: Thresholds) -> list[CounterChange]:
     """earlier: the medians of each earlier run's counters, oldest first.
-    Wrong answers are compared exactly with the latest run; build time and
-    memory with their thresholds beyond every earlier run."""
+    Wrong answers are compared exactly with the latest run; the build (its
+    instructions where counted, else its time) and memory with their
+    thresholds beyond every earlier run."""
     out = []
     for key in WRONG_ANSWERS:
         before, now = finite_number(earlier[-1], key), finite_number(new, key)
         if before is not None and now is not None and now != before:
             out.append(CounterChange(name, key, before, now, "regression" if now > before else "improvement"))
-    for key, threshold in (("build_seconds", t.build), ("memory_bytes", t.memory)):
+    # A build whose instructions were counted is judged on them, not on its
+    # wall time, which a busy machine moves by more than any threshold.
+    counted = finite_number(new, "build_instructions_per_triangle") is not None
+    build = ("build_instructions_per_triangle", t.instructions) if counted else ("build_seconds", t.build)
+    for key, threshold in (build, ("memory_bytes", t.memory)):
         values = [v for c in earlier if (v := finite_number(c, key)) is not None]
         now = finite_number(new, key)
         if not values or now is None:
@@ -136,7 +148,8 @@ def markdown_table(verdicts, base_title="base", new_title="new") -> str:
              "|---|---|---:|---:|---:|---:|---:|---|"]
     for v in verdicts:
         mark = {"regression": "**REGRESSION**", "improvement": "improvement"}.get(v.verdict, "")
-        lines.append(f"| {v.name} | {v.metric} | {v.base:.4g} | {v.new:.4g} | {v.change:+.1%} | {v.p:.3g} | "
+        p = "—" if math.isnan(v.p) else f"{v.p:.3g}"  # a deterministic count is not tested
+        lines.append(f"| {v.name} | {v.metric} | {v.base:.4g} | {v.new:.4g} | {v.change:+.1%} | {p} | "
                      f"{v.n_base} vs {v.n_new} | {mark} |")
     return "\n".join(lines)
 
@@ -151,7 +164,7 @@ def counter_table(changes, base_title="base", new_title="new") -> str:
 
 def power_note(verdicts, alpha) -> str | None:
     """Says when too few repetitions make p < alpha unreachable."""
-    weak = [v for v in verdicts if smallest_p(v.n_base, v.n_new) >= alpha]
+    weak = [v for v in verdicts if v.metric not in DETERMINISTIC and smallest_p(v.n_base, v.n_new) >= alpha]
     if not weak:
         return None
     worst = min(weak, key=lambda v: (v.n_base, v.n_new))
@@ -184,7 +197,7 @@ def summary(verdicts, changes, t: Thresholds) -> str:
     improvements = sum(v.verdict == "improvement" for v in verdicts) + sum(c.verdict == "improvement" for c in changes)
     return (f"{regressions} regression(s), {improvements} improvement(s) among {len(verdicts)} benchmarks "
             f"(speed threshold {t.speed:.0%} at alpha {t.alpha}; build {t.build:.0%}; memory {t.memory:.0%}; "
-            f"wrong answers exactly).")
+            f"instruction counts {t.instructions:.0%}; wrong answers exactly).")
 
 
 def has_regression(verdicts, changes) -> bool:

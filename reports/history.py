@@ -49,7 +49,8 @@ CREATE INDEX IF NOT EXISTS runs_by_machine ON runs (machine_fingerprint, date);
 # Counters of each repetition stored beside the columns above, as columns of
 # the same name; added to a database made before they existed (their old
 # rows hold NULL: those runs are judged on what they have).
-STORED_COUNTERS = ("trace_cpu_seconds", "baseline_ratio", "load_average", "steal_fraction", *WRONG_ANSWERS)
+STORED_COUNTERS = ("trace_cpu_seconds", "baseline_ratio", "load_average", "steal_fraction", *WRONG_ANSWERS,
+                   "trace_instructions_per_ray", "build_instructions_per_triangle")
 COLUMNS = ("run_id", "benchmark", "repetition", "real_time_ms", "rays_per_second", "build_seconds", "memory_bytes",
            "error_rate", *STORED_COUNTERS)
 

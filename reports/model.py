@@ -81,6 +81,8 @@ COUNTERS = {
     "wrong_prim": "rays both hit, on another triangle at another t",
     "max_rel_t_error": "largest |t - t_ref| / |t_ref|",
     "p99_rel_t_error": "its 99th percentile",
+    "trace_instructions_per_ray": "instructions of one single-threaded pass over the rays / rays (bench --instructions)",
+    "build_instructions_per_triangle": "instructions of one single-threaded build / triangles (bench --instructions)",
     "simplify": "the simplification ratio; 1 for the full mesh",
     "max_hit_distance": "largest hit-point distance to the full mesh's hit, relative to its diagonal",
     "p99_hit_distance": "its 99th percentile",
@@ -140,9 +142,15 @@ METRICS = {
            "another process holding the core",
     "ratio": "time per pass in units of the sweep's baseline traced interleaved with it (1 / baseline_ratio): "
              "cancels whatever slows both",
+    "instructions": "instructions per ray of one single-threaded pass, counted by callgrind (bench --instructions): "
+                    "the same for the same binary and input, whatever else the machine runs",
 }
-# `auto`: the most noise-resistant metric a benchmark has: ratio, unless it
-# is the baseline itself (always 1) or has none; then cpu; then wall.
+# Metrics that repeat exactly for the same code: a change is judged on its
+# size alone, with no test of significance over repetitions.
+DETERMINISTIC = {"instructions"}
+# `auto`: the most noise-resistant metric a benchmark has: instructions
+# where counted (deterministic); else ratio, unless it is the baseline
+# itself (always 1) or has none; then cpu; then wall.
 # Measured on a shared 2-core VM with `python3 -m reports trial` (10 runs,
 # every other one beside a CPU-burning process, three trials): the run-to-run
 # spread of the benchmarks' medians was 3.0-4.6% for ratio, 6.9-15.4% for cpu
@@ -161,6 +169,8 @@ def metric_value(repetition: Mapping, metric: str) -> float | None:
     if metric == "ratio":
         ratio = finite_number(repetition, "baseline_ratio")
         return 1.0 / ratio if ratio else None
+    if metric == "instructions":
+        return finite_number(repetition, "trace_instructions_per_ray")
     raise KeyError(f"unknown metric '{metric}', expected one of {', '.join(METRICS)}")
 
 
@@ -171,10 +181,13 @@ def metric_samples(repetitions: Iterable[Mapping], metric: str) -> list[float] |
 
 
 def resolve_metric(repetitions: list[Mapping], metric: str) -> str:
-    """`metric` itself, or for `auto` the first of ratio, cpu, wall that every
-    repetition has (a ratio that is 1 throughout is the baseline's own)."""
+    """`metric` itself, or for `auto` the first of instructions, ratio, cpu,
+    wall that every repetition has (a ratio that is 1 throughout is the
+    baseline's own)."""
     if metric != AUTO:
         return metric
+    if metric_samples(repetitions, "instructions"):
+        return "instructions"
     ratios = metric_samples(repetitions, "ratio")
     if ratios and set(ratios) != {1.0}:
         return "ratio"

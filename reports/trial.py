@@ -67,18 +67,18 @@ RENAMED = {
 SLOWER = RENAMED["ball/20000/random/bvh:split=median/closest/1"]  # the genuine slowdown
 
 
-def bench(raybench, folder: Path, name: str, sweep: str, cache: Path) -> Path:
-    """Runs `raybench bench` on a sweep text; the result file."""
+def bench(raybench, folder: Path, name: str, sweep: str, cache: Path, flags=()) -> Path:
+    """Runs `raybench bench` on a sweep text with `flags`; the result file."""
     (folder / f"{name}.toml").write_text(sweep)
     out = folder / f"{name}.json"
     subprocess.run([str(raybench), "bench", "--config", str(folder / f"{name}.toml"), "--out", str(out),
-                    "--cache", str(cache)], check=True, capture_output=True)
+                    "--cache", str(cache), *flags], check=True, capture_output=True)
     return out
 
 
-def renamed_run(raybench, folder: Path, name: str, sweep: str, renames: dict, cache: Path) -> Path:
+def renamed_run(raybench, folder: Path, name: str, sweep: str, renames: dict, cache: Path, **flags) -> Path:
     """A sweep measured, then its benchmarks renamed (old run name: new)."""
-    measured = bench(raybench, folder, name + "-measured", sweep, cache)
+    measured = bench(raybench, folder, name + "-measured", sweep, cache, **flags)
     data = json.loads(measured.read_text())
     for entry in data["benchmarks"]:
         old = entry["run_name"]
@@ -93,19 +93,22 @@ def renamed_run(raybench, folder: Path, name: str, sweep: str, renames: dict, ca
     return out
 
 
-def costlier_run(raybench, folder: Path, name: str, cache: Path) -> Path:
+def costlier_run(raybench, folder: Path, name: str, cache: Path, **flags) -> Path:
     """The costlier work measured and renamed to the nightly's names."""
-    return renamed_run(raybench, folder, name, COSTLIER, RENAMED, cache)
+    return renamed_run(raybench, folder, name, COSTLIER, RENAMED, cache, **flags)
 
 
-def busy_bench(raybench, folder, name, sweep, cache) -> Path:
+def busy_bench(raybench, folder, name, sweep, cache, **flags) -> Path:
     """`bench` beside a process that keeps one core busy."""
     burner = subprocess.Popen([sys.executable, "-c", "while True: pass"])
     try:
-        return bench(raybench, folder, name, sweep, cache)
+        return bench(raybench, folder, name, sweep, cache, **flags)
     finally:
         burner.kill()
         burner.wait()
+
+
+COUNTED = ("--instructions",)
 
 
 def run_trial(raybench, runs: int = 10, window: int = 10, thresholds=Thresholds(), progress=print) -> str:
@@ -115,8 +118,9 @@ def run_trial(raybench, runs: int = 10, window: int = 10, thresholds=Thresholds(
         for i in range(runs):
             progress(f"[trial] run {i + 1}/{runs}{' (beside a busy process)' if i % 2 else ''}")
             make = busy_bench if i % 2 else bench
-            identical.append(load_results(make(raybench, folder, f"same-{i}", NIGHTLY, cache)))
-            costlier.append(load_results(costlier_run(raybench, folder, f"costlier-{i}", cache)))
+            # Counting instructions too, so that every metric is measured.
+            identical.append(load_results(make(raybench, folder, f"same-{i}", NIGHTLY, cache, flags=COUNTED)))
+            costlier.append(load_results(costlier_run(raybench, folder, f"costlier-{i}", cache, flags=COUNTED)))
     names = [b.name for b in identical[0].benchmarks]
     reps = [{b.name: b.repetitions for b in r.benchmarks} for r in identical]
     first = thresholds.history_runs  # the first run a history check can judge

@@ -38,6 +38,8 @@ inline constexpr CounterInfo false_hits{"false_hits", "rays", "the reference mis
 inline constexpr CounterInfo wrong_prim{"wrong_prim", "rays", "both hit, another triangle"};
 inline constexpr CounterInfo max_rel_t_error{"max_rel_t_error", "—", "largest relative t error"};
 inline constexpr CounterInfo p99_rel_t_error{"p99_rel_t_error", "—", "its 99th percentile"};
+inline constexpr CounterInfo trace_instructions_per_ray{"trace_instructions_per_ray", "instructions", "instructions of one single-threaded pass over the rays / rays (--instructions)"};
+inline constexpr CounterInfo build_instructions_per_triangle{"build_instructions_per_triangle", "instructions", "instructions of one single-threaded build / triangles (--instructions)"};
 inline constexpr CounterInfo simplify{"simplify", "ratio", "the simplification ratio"};
 inline constexpr CounterInfo max_hit_distance{"max_hit_distance", "diagonals", "largest hit-point distance to the full mesh's"};
 inline constexpr CounterInfo p99_hit_distance{"p99_hit_distance", "diagonals", "its 99th percentile"};
@@ -50,7 +52,8 @@ inline constexpr CounterInfo counter_table[] = {
     counter::build_seconds,   counter::memory_bytes,   counter::structure_bytes,  counter::geometry_bytes,
     counter::bytes_per_triangle, counter::nodes_per_ray, counter::tris_per_ray,   counter::sah_cost,
     counter::misses,          counter::false_hits,     counter::wrong_prim,       counter::max_rel_t_error,
-    counter::p99_rel_t_error, counter::simplify,       counter::max_hit_distance, counter::p99_hit_distance,
+    counter::p99_rel_t_error, counter::trace_instructions_per_ray, counter::build_instructions_per_triangle,
+    counter::simplify,       counter::max_hit_distance, counter::p99_hit_distance,
 };
 
 /// Sets counter `c` of a benchmark.

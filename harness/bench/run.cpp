@@ -32,6 +32,7 @@
 #include "datasets_gen/simplify.h"
 #include "harness/accuracy.h"
 #include "harness/bench/counters.h"
+#include "harness/bench/instructions.h"
 #include "harness/bench/json_text.h"
 #include "harness/bench/median.h"
 #include "harness/bench/machine_load.h"
@@ -143,6 +144,32 @@ public:
         }
     }
 
+    /// Under callgrind (`bench --instructions`): counts each distinct
+    /// benchmark's build and one pass over its rays, on one thread, dumped
+    /// as `build <i>` and `trace <i>`; nothing is timed.
+    void count_instructions() {
+        for (std::size_t i = 0; i < cases_.size(); ++i) {
+            if (counted_as(i) != i) continue;
+            const BenchCase& c = cases_[i];
+            try {
+                const PreparedScene& s = scene_for(c);
+                std::unique_ptr<Accelerator> accel;
+                count_instructions_of("build " + std::to_string(i),
+                                      [&] { accel = make_accelerator(c.accel, s.mesh, BuildOptions{1}); });
+                Tracer tracer(1);
+                TraceResult result;
+                tracer.trace(*accel, s.rays, c.query, result);  // its buffers are allocated outside the count
+                count_instructions_of("trace " + std::to_string(i),
+                                      [&] { tracer.trace(*accel, s.rays, c.query, result); });
+            } catch (const std::exception&) {
+                // Not counted: the timed run reports this benchmark's failure.
+            }
+        }
+    }
+
+    /// What `count_instructions` counted, by benchmark.
+    void set_instructions(std::map<std::size_t, InstructionCounts> counts) { instructions_ = std::move(counts); }
+
     /// The benchmarks that failed, each with its reason, in run order.
     const std::vector<std::pair<std::string, std::string>>& failures() const { return failures_; }
 
@@ -157,6 +184,15 @@ private:
         AccuracyMetrics accuracy;
         std::string error;
     };
+
+    /// The first benchmark that does benchmark i's single-threaded work: the
+    /// ones that differ only in their threads are counted once.
+    std::size_t counted_as(std::size_t i) const {
+        const auto work = [](const BenchCase& c) { return std::tie(c.scene, c.tris, c.simplify, c.accel, c.query); };
+        for (std::size_t j = 0; j < i; ++j)
+            if (work(cases_[j]) == work(cases_[i])) return j;
+        return i;
+    }
 
     PreparedScene& scene_for(const BenchCase& c) {
         const auto key = std::make_tuple(c.scene, c.tris, c.simplify);
@@ -257,6 +293,10 @@ private:
             set_counter(st, counter::tris_per_ray, state_.counts.triangles_per_ray());
         }
         if (b.sah_cost >= 0) set_counter(st, counter::sah_cost, b.sah_cost);
+        if (const auto it = instructions_.find(counted_as(i)); it != instructions_.end()) {
+            set_counter(st, counter::trace_instructions_per_ray, double(it->second.trace) / double(s.rays.size()));
+            set_counter(st, counter::build_instructions_per_triangle, tris > 0 ? double(it->second.build) / tris : 0.0);
+        }
         const AccuracyMetrics& a = state_.accuracy;
         set_counter(st, counter::misses, double(a.misses));
         set_counter(st, counter::false_hits, double(a.false_hits));
@@ -289,6 +329,7 @@ private:
     std::unique_ptr<PreparedScene> scene_;
     std::tuple<const SceneSpec*, std::size_t, double> scene_key_{nullptr, 0, 0.0};
     std::vector<std::pair<std::string, std::string>> failures_;
+    std::map<std::size_t, InstructionCounts> instructions_;
 };
 
 /// Google Benchmark's console table on stdout, and its JSON kept in memory
@@ -333,7 +374,8 @@ private:
             Run& row = rows.emplace_back(run);
             const bool spread = run.run_type == Run::RT_Aggregate && run.aggregate_name == "cv";
             std::erase_if(row.counters, [spread](const auto& counter) {
-                return !std::isfinite(counter.second.value) || (spread && counter.second.value == 0);
+                // A spread of identical values comes out of the mean's rounding as 1e-16, not 0.
+                return !std::isfinite(counter.second.value) || (spread && std::abs(counter.second.value) < 1e-9);
             });
         }
         return rows;
@@ -389,6 +431,7 @@ nlohmann::ordered_json raybench_block(const Sweep& sweep, const std::vector<Benc
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
+    if (o.instructions) check_countable();
     Sweep sweep = load_sweep(o.config);
     if (o.threads) sweep.threads = {*o.threads};
     std::vector<BenchCase> cases = select_cases(sweep, o.filter, o.shard, o.only_needed);
@@ -414,7 +457,25 @@ int run_bench(const BenchOptions& o) {
 
     const nlohmann::ordered_json block = raybench_block(sweep, cases);
     BenchRunner runner(sweep, std::move(cases), cache);
+    if (o.instructions && under_valgrind()) {
+        runner.count_instructions();  // the run_counted below, inside valgrind
+        return 0;
+    }
     runner.check_scenes();
+    if (o.instructions) {
+        // The same benchmarks (same sweep, filter, shard and cache; the
+        // scenes made above are read from the cache), counted under valgrind.
+        std::cerr << "counting instructions under callgrind\n";
+        std::vector<std::string> args = {"bench", "--config", o.config, "--shard",
+                                         std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count),
+                                         "--cache", cache.dir().string(), "--instructions"};
+        if (!o.filter.empty()) args.insert(args.end(), {"--filter", o.filter});
+        if (o.threads) args.insert(args.end(), {"--threads", std::to_string(*o.threads)});
+        if (o.only_needed) args.push_back("--only-needed");
+        CountedRun counted = run_counted(args);
+        benchmark::AddCustomContext("raybench_instructions", counted.valgrind + " callgrind, Ir, one thread");
+        runner.set_instructions(std::move(counted.counts));
+    }
     runner.register_all();
     ConsoleAndJson reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);

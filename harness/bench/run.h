@@ -15,6 +15,7 @@ struct BenchOptions {
     Shard shard;
     std::string cache_dir;      ///< empty = SceneCache::default_dir()
     bool only_needed = false;   ///< skip what cannot meet a scene's `needs`
+    bool instructions = false;  ///< also count each build's and trace's instructions under callgrind
 };
 
 /// Returns the process exit code.

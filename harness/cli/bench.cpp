@@ -1,5 +1,5 @@
 // `raybench bench --config SWEEP.toml [--out RESULTS.json] [--filter REGEX]
-//                 [--threads T] [--shard i/N] [--cache DIR]`
+//                 [--threads T] [--shard i/N] [--cache DIR] [--only-needed] [--instructions]`
 #include <memory>
 
 #include "harness/bench/run.h"
@@ -20,6 +20,9 @@ void add_bench(CLI::App& app) {
     cmd->add_option("--shard", *shard, "run the i-th of N disjoint parts (1 <= i <= N)")->capture_default_str();
     cmd->add_option("--cache", o->cache_dir, "scene cache folder (default $RAYBENCH_CACHE or ~/.cache/raybench)");
     cmd->add_flag("--only-needed", o->only_needed, "measure only what can meet each scene's declared needs");
+    cmd->add_flag("--instructions", o->instructions,
+                  "also count each benchmark's build and trace instructions under valgrind's callgrind "
+                  "(deterministic; slow: use a small sweep)");
     cmd->callback([o, shard, threads] {
         o->shard = Shard::parse(*shard);
         if (*threads > 0) o->threads = *threads;

@@ -61,7 +61,7 @@ def test_trace_stats_file(cli, tmp_path):
 def test_the_nightly_script_explains_itself_and_refuses_unknown_arguments():
     nightly = REPO / "scripts" / "nightly"
     r = subprocess.run(["bash", nightly, "--help"], capture_output=True, text=True, timeout=60)
-    assert r.returncode == 0 and "usage: bash scripts/nightly [--quick] [--help]" in r.stdout
+    assert r.returncode == 0 and "usage: bash scripts/nightly [--quick] [--instructions] [--help]" in r.stdout
     assert "[nightly]" not in r.stdout  # explained, not run
     r = subprocess.run(["bash", nightly, "--fast"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 1 and r.stderr == "nightly: unknown argument --fast (see --help)\n"

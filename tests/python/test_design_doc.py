@@ -9,6 +9,7 @@ names are the backticked words of a row's first cell."""
 
 import json
 import re
+import subprocess
 
 import pytest
 
@@ -88,10 +89,12 @@ def documented(names):
 
 
 @pytest.fixture(scope="module")
-def results(cli, tmp_path_factory):
+def results(counted_bin, tmp_path_factory):
+    """A run that writes every counter: with --instructions, so by a build valgrind can run."""
     tmp = tmp_path_factory.mktemp("design_bench")
     (tmp / "sweep.toml").write_text(SWEEP)
-    cli("bench", "--config", tmp / "sweep.toml", "--out", tmp / "results.json", "--cache", tmp / "cache")
+    subprocess.run([str(counted_bin), "bench", "--config", str(tmp / "sweep.toml"), "--out", str(tmp / "results.json"),
+                    "--cache", str(tmp / "cache"), "--instructions"], check=True, capture_output=True)
     return json.loads((tmp / "results.json").read_text())
 
 
