@@ -41,6 +41,15 @@ class Palette:
     def of(benchmarks, families: Iterable[str]) -> Palette:
         return Palette(families, {b.spec: b.family for b in benchmarks})
 
+    def ordered(self, labels: Iterable[str]) -> list[str]:
+        """Labels in the one legend order of every plot: specs by their
+        family's place in the registry, within a family as the results list
+        them (the sweep's order); other labels (a front, a key) after, as given."""
+        labels = list(labels)
+        families = {f: i for i, f in enumerate(self.families)}
+        rank = {spec: (families[f], i) for i, (spec, f) in enumerate(self._spec_families.items())}
+        return sorted(labels, key=lambda l: rank.get(l, (len(families), labels.index(l))))
+
     def color(self, family: str) -> str:
         i = self.families.index(family) if family in self.families else len(self.families)
         return COLORS[i % len(COLORS)]

@@ -1,9 +1,11 @@
-"""Build time against scene size, with the fitted growth exponent; the
-kd-tree's object median by nth_element against median of medians."""
+"""Build time against scene size, a panel per family, with the fitted growth
+exponent; the kd-tree's object median by nth_element against median of
+medians. A point is a benchmark's `build_seconds`, the median of its
+builds: the results keep no single build, so build time has no spread."""
 
 from __future__ import annotations
 
-from .panels import at_base_threads, group_by, loglog_fit, one_query, panels
+from .panels import at_base_threads, by_spec, group_by, loglog_fit, one_query, panels, small_multiples
 
 
 def _builds(benchmarks):
@@ -15,22 +17,22 @@ def build_time(benchmarks, palette):
     scenes = group_by(_builds(benchmarks), lambda b: b.scene)
     if not scenes:
         return None
-    fig, axes = panels(len(scenes), ncols=1, width=8.5, height=4.2, legend_width=0)
-    for ax, (scene, bs) in zip(axes, scenes.items()):
-        for spec, sbs in group_by(bs, lambda b: b.spec).items():
-            pts = sorted((b.triangles, b.counter("build_seconds")) for b in sbs)
-            k = loglog_fit(*zip(*pts))
+    fig, cells = small_multiples(scenes, palette, lambda scene: f"{scene}, build time", width=4.8, height=3.6,
+                                 legend_width=0)
+    for ax, _, bs in cells:
+        for spec, sbs in by_spec(bs, palette):
+            sbs = sorted(sbs, key=lambda b: b.triangles)
+            k = loglog_fit([b.triangles for b in sbs], [b.counter("build_seconds") for b in sbs])
             # Two sizes give a slope through them, not a fit: say which.
-            how = "through 2 sizes" if len(pts) == 2 else f"least squares over {len(pts)} sizes"
+            how = "through 2 sizes" if len(sbs) == 2 else f"least squares over {len(sbs)} sizes"
             label = spec if k is None else f"{spec}  (∝ N^{k:.2f}, {how})"
-            ax.plot(*zip(*pts), label=label, **palette(spec))
+            ax.plot([b.triangles for b in sbs], [b.counter("build_seconds") for b in sbs], label=label,
+                    **palette(spec))
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_title(f"{scene}: build time (the exponent is the log-log slope)", fontsize="medium")
         ax.set_xlabel("triangles N")
         ax.set_ylabel("build time (s)")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize="small")
+        ax.legend(loc="upper left", fontsize="x-small")
     return fig
 
 
@@ -45,9 +47,10 @@ def kdtree_median_vs_mom(benchmarks, palette):
     for (scene, bs), (ax_t, ax_r) in zip(scenes.items(), zip(axes[::2], axes[1::2])):
         times = {}
         for spec, sbs in group_by(bs, lambda b: b.spec).items():
-            pts = sorted((b.triangles, b.counter("build_seconds")) for b in sbs)
-            ax_t.plot(*zip(*pts), label=spec, **palette(spec))
-            times[sbs[0].params["split"]] = dict(pts)
+            sbs = sorted(sbs, key=lambda b: b.triangles)
+            ax_t.plot([b.triangles for b in sbs], [b.counter("build_seconds") for b in sbs], label=spec,
+                      **palette(spec))
+            times[sbs[0].params["split"]] = {b.triangles: b.counter("build_seconds") for b in sbs}
         common = sorted(set(times["median"]) & set(times["mom"]))
         ax_r.plot(common, [times["mom"][n] / times["median"][n] for n in common], label="mom / median",
                   color=palette.color("kdtree"), marker="o")

@@ -1,10 +1,14 @@
 """The uniform grid's resolution curve: speed and memory against cells along
 the longest axis, with `res=auto` (Cleary's lambda * N cells) marked. The
-results do not record the resolution auto chose, so auto is a level line."""
+results do not record the resolution auto chose, so auto is a level line
+(at its median). Speeds are medians with the repetitions' inter-quartile
+range."""
 
 from __future__ import annotations
 
-from .panels import at_base_threads, at_largest_size, group_by, one_query, panels
+import statistics
+
+from .panels import at_base_threads, at_largest_size, group_by, one_query, panels, plot_with_spread, samples
 
 
 def _variant(b):
@@ -23,15 +27,16 @@ def grid_resolution(benchmarks, palette):
     for (scene, bs), (ax_s, ax_m) in zip(scenes.items(), zip(axes[::2], axes[1::2])):
         fixed = [b for b in bs if b.params.get("res") != "auto"]
         autos = [b for b in bs if b.params.get("res") == "auto"]
-        for ax, value, ylabel in ((ax_s, lambda b: b.counter("rays_per_second"), "rays per second"),
-                                  (ax_m, lambda b: b.counter("memory_bytes") / 2**20, "memory (MiB)")):
+        for ax, values, ylabel in ((ax_s, lambda b: samples(b, "rays_per_second"), "rays per second"),
+                                   (ax_m, lambda b: [m / 2**20 for m in samples(b, "memory_bytes")], "memory (MiB)")):
             for i, (variant, vbs) in enumerate(group_by(fixed, _variant).items()):
-                pts = sorted((int(b.params["res"]), value(b)) for b in vbs)
-                ax.plot(*zip(*pts), label=f"grid res=N ({variant})", color=color, marker="o",
-                        linestyle=["-", "--", ":", "-."][i % 4])
+                vbs = sorted(vbs, key=lambda b: int(b.params["res"]))
+                plot_with_spread(ax, [int(b.params["res"]) for b in vbs], [values(b) for b in vbs],
+                                 f"grid res=N ({variant})",
+                                 {"color": color, "marker": "o", "linestyle": ["-", "--", ":", "-."][i % 4]})
             for i, a in enumerate(autos):
-                ax.axhline(value(a), color="black", linestyle=[":", "--", "-."][i % 3], linewidth=1.2,
-                           label=f"{a.spec} (λ={a.params.get('lambda')}, {_variant(a)})")
+                ax.axhline(statistics.median(values(a)), color="black", linestyle=[":", "--", "-."][i % 3],
+                           linewidth=1.2, label=f"{a.spec} (λ={a.params.get('lambda')}, {_variant(a)})")
             ax.set_xscale("log", base=2)
             resolutions = sorted({int(b.params["res"]) for b in fixed})
             ax.set_xticks(resolutions, [str(r) for r in resolutions])
@@ -39,7 +44,7 @@ def grid_resolution(benchmarks, palette):
             ax.set_yscale("log")
             ax.set_xlabel("grid resolution (cells along the longest axis)")
             ax.set_ylabel(ylabel)
-            ax.set_title(f"{scene}, {bs[0].triangles:.0f} triangles, {bs[0].query}", fontsize="medium")
+            ax.set_title(f"{scene}, {bs[0].triangles:,.0f} triangles, {bs[0].query}", fontsize="medium")
             ax.grid(True, which="both", alpha=0.3)
         ax_m.legend(fontsize="x-small", loc="upper left")
     return fig

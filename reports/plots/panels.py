@@ -1,11 +1,15 @@
 """What the plot modules share: picking a slice of the results, laying out
-one panel per group, and the series a figure shows (for its data file)."""
+one panel per group (or per group and family), drawing a median with the
+spread of its repetitions, and the series a figure shows (for its data file)."""
 
 from __future__ import annotations
 
 import math
+import statistics
 from collections import defaultdict
 
+import numpy as np
+from matplotlib.container import ErrorbarContainer
 from matplotlib.figure import Figure
 
 
@@ -15,6 +19,12 @@ def group_by(benchmarks, key):
     for b in benchmarks:
         groups[key(b)].append(b)
     return {k: groups[k] for k in sorted(groups)}
+
+
+def by_spec(benchmarks, palette):
+    """[(spec, its benchmarks)] in the palette's legend order."""
+    groups = group_by(benchmarks, lambda b: b.spec)
+    return [(spec, groups[spec]) for spec in palette.ordered(groups)]
 
 
 def at_base_threads(benchmarks):
@@ -67,16 +77,63 @@ def panels(n, ncols=3, width=5.2, height=3.8, legend_width=0.0):
     return fig, list(axes[:n])
 
 
-def figure_legend(fig, axes):
-    """One legend for the figure, right of the panels, each label once."""
+def figure_legend(fig, axes, palette=None):
+    """One legend for the figure, right of the panels, each label once; with
+    a palette, its specs in the palette's order (the registry's families,
+    then the sweep's order of specs), whatever the panels' order."""
     seen = {}
     for ax in axes:
         for h, l in zip(*ax.get_legend_handles_labels()):
             seen.setdefault(l, h)
-    if seen:
-        legend = fig.legend(seen.values(), seen.keys(), loc="outside right upper", fontsize="small")
+    labels = palette.ordered(seen) if palette else list(seen)
+    if labels:
+        legend = fig.legend([seen[l] for l in labels], labels, loc="outside right upper", fontsize="small")
         for handle in legend.legend_handles:
             handle.set_alpha(1.0)  # a point faded in a panel is still its spec's key
+
+
+# --- spread over the repetitions -----------------------------------------------
+
+
+def samples(b, key):
+    """A counter's value in each repetition of b where it was written: what
+    a point's median and spread are taken over."""
+    return [r[key] for r in b.repetition_counters if key in r and math.isfinite(r[key])]
+
+
+def quartiles(values):
+    """The first and third quartiles (numpy's linear interpolation between
+    order statistics); None for fewer than two values."""
+    if len(values) < 2:
+        return None
+    q1, q3 = np.percentile(values, [25, 75])
+    return float(q1), float(q3)
+
+
+def plot_with_spread(ax, xs, repetitions, label, style):
+    """A line through the medians of `repetitions` (one list of values per
+    x), with an error bar over each point's inter-quartile range (style may
+    set its capsize); a plain line where no point varies (a count, a single
+    repetition)."""
+    ys = [statistics.median(r) for r in repetitions]
+    spread = [quartiles(r) or (y, y) for r, y in zip(repetitions, ys)]
+    if all(lo == hi for lo, hi in spread):
+        return ax.plot(xs, ys, label=label, **style)
+    yerr = [[y - lo for y, (lo, _) in zip(ys, spread)], [hi - y for y, (_, hi) in zip(ys, spread)]]
+    bars = ax.errorbar(xs, ys, yerr=yerr, label=f"_{label}", **{"capsize": 3, "elinewidth": 1.0, **style})
+    bars.lines[0].set_label(label)  # the line through the medians is the series, and its legend key
+    return bars
+
+
+def _spreads(ax):
+    """{data line: (lows, highs)} of the axes' error bars."""
+    out = {}
+    for c in ax.containers:
+        if isinstance(c, ErrorbarContainer) and c.has_yerr:
+            line, _, (bars, *_) = c.lines
+            segments = bars.get_segments()
+            out[line] = ([float(s[0][1]) for s in segments], [float(s[1][1]) for s in segments])
+    return out
 
 
 def _plain(v):
@@ -85,17 +142,23 @@ def _plain(v):
 
 
 def series(fig) -> list[dict]:
-    """The labelled lines of each visible panel: what the figure shows, as data."""
+    """The labelled lines of each visible panel: what the figure shows, as
+    data; a line with error bars also has the quartiles they span (y_q1,
+    y_q3)."""
     out = []
     for ax in fig.axes:
         if not ax.get_visible() or not ax.get_lines():
             continue
-        lines = [
-            {"label": ln.get_label(), "x": [_plain(v) for v in ln.get_xdata()], "y": [_plain(v) for v in ln.get_ydata()],
-             "alpha": ln.get_alpha()}
-            for ln in ax.get_lines()
-            if not ln.get_label().startswith("_")
-        ]
+        spreads = _spreads(ax)
+        lines = []
+        for ln in ax.get_lines():
+            if ln.get_label().startswith("_"):
+                continue
+            line = {"label": ln.get_label(), "x": [_plain(v) for v in ln.get_xdata()],
+                    "y": [_plain(v) for v in ln.get_ydata()], "alpha": ln.get_alpha()}
+            if ln in spreads:
+                line["y_q1"], line["y_q3"] = spreads[ln]
+            lines.append(line)
         out.append({"title": ax.get_title(), "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(), "series": lines})
     return out
 
@@ -110,30 +173,68 @@ def loglog_fit(xs, ys):
     return sum((px - mx) * (py - my) for px, py in pts) / sum((px - mx) ** 2 for px, _ in pts)
 
 
-def draw_by_size(ax, benchmarks, palette, value):
-    """One line per spec of value(b) against the triangle count; points where
-    value is None are left out."""
-    for spec, bs in group_by(benchmarks, lambda b: b.spec).items():
-        pts = sorted((b.triangles, value(b)) for b in bs if value(b) is not None)
-        if pts:
-            ax.plot(*zip(*pts), label=spec, **palette(spec))
+# --- small multiples: a panel per structure family -----------------------------
+
+MAX_LINES = 6  # per panel: a family with more specs continues in the next panel
+MAX_COLUMNS = 3  # a group's panels wrap onto further rows beyond these
+
+
+def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=3.2):
+    """A block of panels per group ({key: benchmarks}), one panel per family
+    in the registry's order, MAX_COLUMNS to a row (a family with more than
+    MAX_LINES specs takes several panels), the same family in the same place
+    in every block; y shared within a block and x across the figure, so a
+    block compares one group across families on one scale. A family a group
+    lacks leaves its panel empty. Returns the figure and [(axes, key,
+    benchmarks)]."""
+    places = []  # (family, its specs in this panel), the same for every group
+    for family in palette.families:
+        specs = palette.ordered({b.spec for bs in groups.values() for b in bs if b.family == family})
+        places += [(family, set(specs[i:i + MAX_LINES])) for i in range(0, len(specs), MAX_LINES)]
+    ncols = min(len(places), MAX_COLUMNS)
+    rows_per_group = math.ceil(len(places) / ncols)
+    fig = Figure(figsize=(width * ncols + legend_width, height * rows_per_group * len(groups)), layout="constrained")
+    grid = fig.subplots(rows_per_group * len(groups), ncols, squeeze=False, sharex="all")
+    cells = []
+    for g, (key, bs) in enumerate(groups.items()):
+        block = grid[g * rows_per_group:(g + 1) * rows_per_group].ravel()
+        for ax in block[len(places):]:
+            ax.set_visible(False)
+        shared = None
+        for ax, (family, specs) in zip(block, places):
+            members = [b for b in bs if b.spec in specs]
+            if not members:
+                ax.set_visible(False)
+                continue
+            if shared is None:
+                shared = ax
+            else:
+                ax.sharey(shared)
+            ax.set_title(f"{family}: {title(key)}", fontsize="small")
+            ax.tick_params(labelbottom=True, labelleft=True)  # shared, yet each panel reads alone
+            ax.grid(True, which="both", alpha=0.3)
+            cells.append((ax, key, members))
+    return fig, cells
 
 
 def size_figure(benchmarks, palette, value, key, title, ylabel, logy=True):
-    """Panels of draw_by_size, one per key(b) group, a shared legend on the
-    right; None when no benchmark has a value."""
-    groups = {k: bs for k, bs in group_by(benchmarks, key).items() if any(value(b) is not None for b in bs)}
+    """Small multiples (a row per key(b) group, a panel per family) of one
+    line per spec: value(b), a list of its repetitions' values, against the
+    triangle count, a median with the repetitions' inter-quartile range;
+    None when no benchmark has a value."""
+    groups = {k: bs for k, bs in group_by(benchmarks, key).items() if any(value(b) for b in bs)}
     if not groups:
         return None
-    fig, axes = panels(len(groups), legend_width=3.0)
-    for ax, (k, bs) in zip(axes, groups.items()):
-        draw_by_size(ax, bs, palette, value)
+    fig, cells = small_multiples(groups, palette, title)
+    for ax, _, bs in cells:
+        for spec, sbs in by_spec(bs, palette):
+            pts = sorted(((b.triangles, value(b)) for b in sbs if value(b)), key=lambda p: p[0])
+            if pts:
+                plot_with_spread(ax, [x for x, _ in pts], [v for _, v in pts], spec, palette(spec))
         ax.set_xscale("log")
         if logy:
             ax.set_yscale("log")
-        ax.set_title(title(k), fontsize="medium")
         ax.set_xlabel("triangles")
         ax.set_ylabel(ylabel)
-        ax.grid(True, which="both", alpha=0.3)
-    figure_legend(fig, axes)
+    figure_legend(fig, [ax for ax, _, _ in cells], palette)
     return fig

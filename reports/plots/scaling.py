@@ -1,8 +1,10 @@
-"""Thread scaling: rays per second against the number of tracing threads."""
+"""Thread scaling: rays per second against the number of tracing threads,
+a panel per family, each point the median of the repetitions with their
+inter-quartile range."""
 
 from __future__ import annotations
 
-from .panels import at_largest_size, figure_legend, group_by, panel_title, panels
+from .panels import at_largest_size, by_spec, figure_legend, group_by, panel_title, plot_with_spread, samples, small_multiples
 
 
 def thread_scaling(benchmarks, palette):
@@ -11,16 +13,16 @@ def thread_scaling(benchmarks, palette):
               if len({b.threads for b in g}) >= 2}
     if not groups:
         return None
-    fig, axes = panels(len(groups), legend_width=3.0)
-    for ax, ((scene, rays, query), g) in zip(axes, groups.items()):
-        for spec, sbs in group_by(g, lambda b: b.spec).items():
-            pts = sorted((b.threads, b.counter("rays_per_second")) for b in sbs)
-            ax.plot(*zip(*pts), label=spec, **palette(spec))
+    sizes = {k: g[0].triangles for k, g in groups.items()}
+    fig, cells = small_multiples(groups, palette, lambda k: panel_title(*k, f"{sizes[k]:,.0f} triangles"))
+    for ax, _, g in cells:
+        for spec, sbs in by_spec(g, palette):
+            sbs = sorted(sbs, key=lambda b: b.threads)
+            plot_with_spread(ax, [b.threads for b in sbs], [samples(b, "rays_per_second") for b in sbs], spec,
+                             palette(spec))
         ax.set_yscale("log")
         ax.set_xlabel("threads")
         ax.set_ylabel("rays per second")
         ax.xaxis.get_major_locator().set_params(integer=True)
-        ax.set_title(panel_title(scene, rays, query, f"{g[0].triangles:.0f} triangles"), fontsize="medium")
-        ax.grid(True, which="both", alpha=0.3)
-    figure_legend(fig, axes)
+    figure_legend(fig, [ax for ax, _, _ in cells], palette)
     return fig

@@ -1,9 +1,10 @@
-"""Rays per second against scene size, absolute and relative to Embree."""
+"""Rays per second against scene size, absolute and relative to Embree,
+each point the median of the repetitions with their inter-quartile range."""
 
 from __future__ import annotations
 
 from ..model import BASELINE, is_baseline
-from .panels import at_base_threads, panel_title, size_figure
+from .panels import at_base_threads, panel_title, samples, size_figure
 
 
 def _key(b):
@@ -15,7 +16,7 @@ def _title(k):
 
 
 def throughput(benchmarks, palette):
-    return size_figure(at_base_threads(benchmarks), palette, lambda b: b.counter("rays_per_second"), _key, _title,
+    return size_figure(at_base_threads(benchmarks), palette, lambda b: samples(b, "rays_per_second"), _key, _title,
                        "rays per second")
 
 
@@ -29,18 +30,19 @@ def baseline_label(benchmarks):
 
 
 def throughput_ratio(benchmarks, palette):
-    """rays/s over the baseline's at the same scene, size, query and threads."""
+    """rays/s over the baseline's median at the same scene, size, query and
+    threads: the spread is that of the structure's own repetitions."""
     label = baseline_label(benchmarks)
     if label is None:
         return None
     base = {(b.scene, b.tris, b.rays, b.query, b.threads): b.counter("rays_per_second")
             for b in benchmarks if b.label == label}
 
-    def ratio(b):
-        r, ref = b.counter("rays_per_second"), base.get((b.scene, b.tris, b.rays, b.query, b.threads))
-        return r / ref if r and ref else None
+    def ratios(b):
+        ref = base.get((b.scene, b.tris, b.rays, b.query, b.threads))
+        return [r / ref for r in samples(b, "rays_per_second")] if ref else []
 
-    fig = size_figure(at_base_threads(benchmarks), palette, ratio, _key, _title, f"rays/s relative to {BASELINE}")
+    fig = size_figure(at_base_threads(benchmarks), palette, ratios, _key, _title, f"rays/s relative to {BASELINE}")
     if fig:
         for ax in fig.axes:
             ax.axhline(1.0, color="black", linewidth=0.8, alpha=0.5)

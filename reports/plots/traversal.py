@@ -3,11 +3,11 @@ nodes visited and triangles tested."""
 
 from __future__ import annotations
 
-from .panels import at_base_threads, panel_title, size_figure
+from .panels import at_base_threads, panel_title, samples, size_figure
 
 
 def _figure(benchmarks, palette, counter, ylabel):
-    return size_figure(at_base_threads(benchmarks), palette, lambda b: b.counter(counter),
+    return size_figure(at_base_threads(benchmarks), palette, lambda b: samples(b, counter),
                        lambda b: (b.scene, b.rays, b.query), lambda k: panel_title(*k), ylabel)
 
 
