@@ -42,39 +42,53 @@ def watertight_note(benchmarks):
     return f"Watertight by construction (no leaks through shared edges and vertices): {specs}." if specs else ""
 
 
+SMALL_MULTIPLES = ("A panel per structure family (in the registry's order), the panels of one scene sharing "
+                   "their y axis.")
+SPREAD = "Points are medians of the repetitions; bars span their inter-quartile range."
+
 ALL = [
     Plot("throughput", "Rays per second", throughput.throughput,
-         "Speed against scene size (log-log), each structure at its lowest thread count.",
+         f"Speed against scene size (log-log), each structure at its lowest thread count. {SMALL_MULTIPLES} "
+         f"{SPREAD}",
          "any sweep, e.g. scripts/sweeps/quick.toml"),
     Plot("throughput_ratio", f"Rays per second relative to {BASELINE}", throughput.throughput_ratio,
-         f"Speed divided by {BASELINE}'s on the same scene, size, query and threads; above 1 is faster.",
+         f"Speed divided by {BASELINE}'s median on the same scene, size, query and threads; above 1 is faster. "
+         f"{SMALL_MULTIPLES} Points are medians of the repetitions; bars span the inter-quartile range of the "
+         "structure's own repetitions, over the baseline's median.",
          f"a sweep that includes {BASELINE} (scripts/sweeps/quick.toml, nightly.toml, full.toml)"),
     Plot("build_time", "Build time", build.build_time,
          "Build time against triangle count (log-log); the legend gives the exponent k of N^k: the slope through "
-         "two sizes, or the least-squares slope over more.",
+         f"two sizes, or the least-squares slope over more. {SMALL_MULTIPLES} No spread: a result keeps only the "
+         "median of its builds (build_repetitions), not each build.",
          "any sweep; the exponent needs two or more sizes (scripts/sweeps/nightly.toml, full.toml)"),
     Plot("bytes_per_triangle", "Memory", memory.bytes_per_triangle,
-         "Bytes per triangle: the structure plus the triangles it keeps.",
+         f"Bytes per triangle: the structure plus the triangles it keeps. {SMALL_MULTIPLES}",
          "any sweep, e.g. scripts/sweeps/quick.toml"),
     Plot("nodes_per_ray", "Nodes visited per ray", traversal.nodes_per_ray,
-         "From the counting traversal, which raybench's own structures have.",
+         f"From the counting traversal, which raybench's own structures have. {SMALL_MULTIPLES}",
          "a sweep with one of raybench's own structures (`raybench list`)", counting_note),
     Plot("tris_per_ray", "Triangles tested per ray", traversal.tris_per_ray,
-         "From the counting traversal, which raybench's own structures have.",
+         f"From the counting traversal, which raybench's own structures have. {SMALL_MULTIPLES}",
          "a sweep with one of raybench's own structures (`raybench list`)", counting_note),
     Plot("grid_resolution", "Grid resolution", grid_resolution.grid_resolution,
-         "Uniform grid speed and memory against resolution at the largest size; res=auto as level lines.",
+         f"Uniform grid speed and memory against resolution at the largest size; res=auto as level lines (its "
+         f"median). {SPREAD}",
          "a sweep with two or more fixed grid resolutions (scripts/sweeps/full.toml)"),
     Plot("kdtree_median_vs_mom", "kd-tree: nth_element against median of medians", build.kdtree_median_vs_mom,
          "The same tree built by two selection algorithms: only the build time differs.",
          "a sweep with kdtree:split=median and kdtree:split=mom (scripts/sweeps/nightly.toml, full.toml)"),
     Plot("speed_accuracy_front", "Speed against accuracy", accuracy.speed_accuracy_front,
-         "Each configuration at the largest size; the black line is the Pareto front, faded points are dominated.",
+         "Each configuration at the largest size, one panel per scene with its simplified meshes (marker by "
+         "simplification ratio, colour by family); error 0 (exact) at the left, inside the axes, with a linear "
+         "stretch up to one wrong answer in all the rays and a log scale above. The black line is the Pareto "
+         "front (dotted beyond its last point), its points filled and named; dominated points are hollow. "
+         f"{SPREAD}",
          "scripts/sweeps/tradeoff.toml", watertight_note),
     Plot("total_time", "Total time: build plus N rays", amortization.total_time,
-         "Build time plus N times the measured time per ray; circles mark where a SAH build starts to pay.",
-         "any sweep, e.g. scripts/sweeps/quick.toml"),
+         f"Build time plus N times the measured time per ray. {SMALL_MULTIPLES} Bands span the repetitions' "
+         "inter-quartile range of the time per ray.",
+         "any sweep, e.g. scripts/sweeps/quick.toml", amortization.break_even_note),
     Plot("thread_scaling", "Thread scaling", scaling.thread_scaling,
-         "Rays per second against tracing threads at the largest size.",
+         f"Rays per second against tracing threads at the largest size. {SMALL_MULTIPLES} {SPREAD}",
          "a sweep with two or more thread counts (scripts/sweeps/full.toml)"),
 ]
