@@ -8,6 +8,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import shutil
+import statistics
 import sys
 import tempfile
 import time
@@ -57,18 +58,44 @@ def context_table(results):
     return f"<table class=\"context\">{head}{''.join(rows)}</table>"
 
 
+# A benchmark whose repetitions vary by more than half the slowdown that
+# `compare` and `history check` count as a regression cannot show such a
+# change apart from its own noise: the table flags it.
+NOISY_CV = Thresholds().speed / 2
+
+
+def time_cv(b):
+    """The coefficient of variation of the wall time per pass over the
+    repetitions (standard deviation / mean, as Google Benchmark's _cv
+    aggregate), in %; None for a single repetition."""
+    ms = b.real_time_ms
+    return statistics.stdev(ms) / statistics.mean(ms) * 100 if len(ms) >= 2 and statistics.mean(ms) else None
+
+
+def _noisy(cv_percent):
+    return "noisy" if cv_percent > NOISY_CV * 100 else ""
+
+
 BENCHMARK_COLUMNS = [
     ("scene", TEXT), ("triangles", COUNT), ("ray kind", TEXT), ("spec", TEXT), ("query", TEXT), ("threads", COUNT),
-    ("median time of a pass over all rays (ms)", NUMBER), ("repetitions", COUNT), ("Mrays/s", NUMBER),
+    ("median time of a pass over all rays (ms)", NUMBER), ("repetitions", COUNT), ("CV (%)", "{:.1f}", _noisy),
+    ("Mrays/s", NUMBER),
     ("build (s)", NUMBER), ("memory (MiB)", NUMBER), ("bytes/triangle", NUMBER), ("nodes/ray", NUMBER),
     ("triangles/ray", NUMBER), ("SAH cost", NUMBER), ("error rate", NUMBER), ("max rel. t error", NUMBER),
     ("p99 rel. t error", NUMBER),
 ]
 
 
+TABLE_CAPTION = (
+    "Click a column to sort. CV: the coefficient of variation (standard deviation / mean) of the wall time per "
+    f"pass over the repetitions. Above {NOISY_CV:.0%} an entry is flagged noisy: that is half the "
+    f"{Thresholds().speed:.0%} slowdown compare and history check count as a regression, and repetitions that "
+    "vary so much cannot show such a change apart from their own noise.")
+
+
 def benchmark_row(b):
     mem, rate = b.counter("memory_bytes"), b.counter("rays_per_second")
-    return [b.scene, b.triangles, b.rays, b.spec, b.query, b.threads, b.median_ms, len(b.real_time_ms),
+    return [b.scene, b.triangles, b.rays, b.spec, b.query, b.threads, b.median_ms, len(b.real_time_ms), time_cv(b),
             None if rate is None else rate / 1e6, b.counter("build_seconds"), None if mem is None else mem / 2**20,
             b.counter("bytes_per_triangle"), b.counter("nodes_per_ray"), b.counter("tris_per_ray"),
             b.counter("sah_cost"), b.error_rate, b.counter("max_rel_t_error"), b.counter("p99_rel_t_error")]
@@ -170,7 +197,7 @@ def index_page(results, benchmarks, sections, palette, has_history, has_stabilit
     ]
     for sid, title, content in sections:
         body += [f"<h2 id=\"{sid}\">{e(title)}</h2>", content]
-    body += ["<h2 id=\"benchmarks\">All benchmarks</h2><p class=\"caption\">Click a column to sort.</p>",
+    body += ["<h2 id=\"benchmarks\">All benchmarks</h2>", f"<p class=\"caption\">{e(TABLE_CAPTION)}</p>",
              sortable_table(BENCHMARK_COLUMNS, [benchmark_row(b) for b in benchmarks], "all-benchmarks")]
     return page("raybench report", "\n".join(body))
 

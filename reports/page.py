@@ -28,7 +28,7 @@ img { max-width: 100%; height: auto; border: 1px solid #eee; }
 .warning { background: #fdecea; border-left: 4px solid #d93025; padding: 0.5em 1em; }
 .caption { color: #555; margin: 0.3em 0 0.6em; }
 .swatch { display: inline-block; width: 0.9em; height: 0.9em; margin: 0 0.3em 0 1em; vertical-align: -0.1em; }
-.regression { color: #b00020; font-weight: bold; } .improvement { color: #1b7a1b; }
+.regression, td.flagged { color: #b00020; font-weight: bold; } .improvement { color: #1b7a1b; }
 """
 
 # Click a header to sort by it; numbers sort by their data-v value.
@@ -67,16 +67,21 @@ TEXT, NUMBER, COUNT = None, "{:.4g}", "{:,.0f}"
 
 
 def sortable_table(columns, rows, table_id):
-    """columns: [(title, TEXT | NUMBER | COUNT)]; rows: lists of values
-    (numbers as floats or None, which shows blank and sorts last)."""
-    head = "".join(f"<th class=\"sort\">{e(t)}</th>" for t, _ in columns)
+    """columns: [(title, TEXT | NUMBER | COUNT[, flag])]; rows: lists of
+    values (numbers as floats or None, which shows blank and sorts last).
+    flag(value) -> a word, or "" for none: a cell it names is marked
+    (class "flagged") and shows the word after its value."""
+    head = "".join(f"<th class=\"sort\">{e(t)}</th>" for t, *_ in columns)
     body = []
     for row in rows:
         cells = []
-        for (_, shown_as), v in zip(columns, row):
+        for (_, shown_as, *flag), v in zip(columns, row):
             if shown_as is not TEXT:
                 shown = "" if v is None else shown_as.format(v)
-                cells.append(f"<td class=\"num\" data-v=\"{'NaN' if v is None else repr(float(v))}\">{shown}</td>")
+                word = flag[0](v) if flag and v is not None else ""
+                kind = "num flagged" if word else "num"
+                cells.append(f"<td class=\"{kind}\" data-v=\"{'NaN' if v is None else repr(float(v))}\">"
+                             f"{shown}{' ' + e(word) if word else ''}</td>")
             else:
                 cells.append(f"<td>{e(str(v))}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
