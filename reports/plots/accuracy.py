@@ -5,6 +5,8 @@ frontier drawn and dominated configurations faded."""
 
 from __future__ import annotations
 
+import math
+
 from matplotlib.lines import Line2D
 
 from .panels import at_base_threads, at_largest_size, group_by, panel_title, panels, plot_with_spread, samples
@@ -41,15 +43,18 @@ def speed_accuracy_front(benchmarks, palette):
         front = pareto_front([(b.error_rate, b.counter("rays_per_second")) for b in g])
         for b in g:
             color = palette(b.spec)["color"]
-            on_front = (b.error_rate, b.counter("rays_per_second")) in front
+            point = (b.error_rate, b.counter("rays_per_second"))
+            on_front = point in front
             style = dict(color=color, marker=marker[b.simplify], linestyle="none", markersize=9,
                          markeredgecolor="black" if on_front else color,
                          markerfacecolor=color if on_front else "none", alpha=1.0 if on_front else DOMINATED_ALPHA,
                          zorder=3 if on_front else 2, capsize=0)  # caps would cross a hollow marker
             plot_with_spread(ax, [b.error_rate], [samples(b, "rays_per_second")], _label(b), style)
-            if on_front:
-                ax.annotate(_label(b), (b.error_rate, b.counter("rays_per_second")), xytext=(6, 4),
-                            textcoords="offset points", fontsize="x-small")
+            if on_front:  # named left of the point in the front's right half, up and down by turns
+                i = front.index(point)
+                right_half = i >= len(front) / 2
+                ax.annotate(_label(b), point, xytext=(-6 if right_half else 6, 5 if i % 2 == 0 else -11),
+                            textcoords="offset points", ha="right" if right_half else "left", fontsize="x-small")
         # Zero errors are common: a linear stretch below one wrong answer in
         # all the rays, and room left of 0 so an exact point shows whole.
         one_wrong = 1.0 / max(b.counter("rays") for b in g)
@@ -57,6 +62,9 @@ def speed_accuracy_front(benchmarks, palette):
         right = max(worst * 4, one_wrong * 10)
         ax.set_xscale("symlog", linthresh=one_wrong, linscale=0.5)
         ax.set_xlim(-one_wrong * 0.6, right)
+        # 0, then the decades of the log part only: ticks inside the linear stretch crowd the 0.
+        decades = range(math.ceil(math.log10(one_wrong)), math.ceil(math.log10(right)))
+        ax.set_xticks([0.0] + [10.0 ** k for k in decades])
         ax.plot(*zip(*front), label="Pareto front", color="black", linewidth=1.0, drawstyle="steps-post", zorder=1)
         # Beyond the last front point nothing is faster, at any larger error.
         ax.plot([front[-1][0], right], [front[-1][1]] * 2, color="black", linewidth=1.0, linestyle=":",

@@ -221,16 +221,15 @@ def size_figure(benchmarks, palette, value, key, title, ylabel, logy=True):
     """Small multiples (a row per key(b) group, a panel per family) of one
     line per spec: value(b), a list of its repetitions' values, against the
     triangle count, a median with the repetitions' inter-quartile range;
-    None when no benchmark has a value."""
-    groups = {k: bs for k, bs in group_by(benchmarks, key).items() if any(value(b) for b in bs)}
+    None when no benchmark has a value (an empty list)."""
+    groups = group_by([b for b in benchmarks if value(b)], key)  # no panel for a family without values
     if not groups:
         return None
     fig, cells = small_multiples(groups, palette, title)
     for ax, _, bs in cells:
         for spec, sbs in by_spec(bs, palette):
-            pts = sorted(((b.triangles, value(b)) for b in sbs if value(b)), key=lambda p: p[0])
-            if pts:
-                plot_with_spread(ax, [x for x, _ in pts], [v for _, v in pts], spec, palette(spec))
+            sbs = sorted(sbs, key=lambda b: b.triangles)
+            plot_with_spread(ax, [b.triangles for b in sbs], [value(b) for b in sbs], spec, palette(spec))
         ax.set_xscale("log")
         if logy:
             ax.set_yscale("log")

@@ -4,7 +4,8 @@ inter-quartile range."""
 
 from __future__ import annotations
 
-from .panels import at_largest_size, by_spec, figure_legend, group_by, panel_title, plot_with_spread, samples, small_multiples
+from .panels import (at_largest_size, by_spec, figure_legend, group_by, panel_title, plot_with_spread, samples,
+                     small_multiples)
 
 
 def thread_scaling(benchmarks, palette):
