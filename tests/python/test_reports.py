@@ -282,8 +282,16 @@ def test_html_opens_without_console_errors(report, tmp_path):
     assert console_errors(r.stderr), r.stderr[-2000:]
 
 
-def sorted_column(report, col, clicks):
-    """Column `col` (from 1) of the benchmark table after `clicks` clicks on its header, as shown and as data-v."""
+def column_of(report, title):
+    """The place (from 1) of the benchmark table's column headed `title`."""
+    heads = re.findall(r"<th class=\"sort\">([^<]*)</th>",
+                       (report / "index.html").read_text().split("id=\"all-benchmarks\"")[1].split("</thead>")[0])
+    return heads.index(title) + 1
+
+
+def sorted_column(report, title, clicks):
+    """The column headed `title` of the benchmark table after `clicks` clicks on its header, as shown and as data-v."""
+    col = column_of(report, title)
     page = report / "sorted.html"
     click = f"document.querySelector('#all-benchmarks th:nth-child({col})').click();"
     page.write_text((report / "index.html").read_text().replace("</body>", f"<script>{click * clicks}</script></body>"))
@@ -294,7 +302,7 @@ def sorted_column(report, col, clicks):
 
 
 def test_table_sorts_on_click(report):
-    values, shown = sorted_column(report, 9, 1)  # Mrays/s
+    values, shown = sorted_column(report, "Mrays/s", 1)
     assert len(values) == len(SPECS) * len(TRIS) * 4
     assert values == sorted(values)
     assert all(float(s) == pytest.approx(v, rel=1e-3) and v < 1e3 for s, v in zip(shown, values))  # in millions
@@ -302,11 +310,11 @@ def test_table_sorts_on_click(report):
 
 def test_blank_cells_sort_last_both_ways_and_counts_show_in_full(report):
     for clicks, descending in ((1, False), (2, True)):
-        values, shown = sorted_column(report, 13, clicks)  # nodes/ray: blank for the engines
+        values, shown = sorted_column(report, "nodes/ray", clicks)  # blank for the engines
         known = [v for v in values if not math.isnan(v)]
         assert 0 < len(known) < len(values) and values[:len(known)] == sorted(known, reverse=descending)
         assert all(s == "" for s in shown[len(known):])
-    _, triangles = sorted_column(report, 2, 1)
+    _, triangles = sorted_column(report, "triangles", 1)
     assert all(re.fullmatch(r"\d{1,3}(,\d{3})*", t) for t in triangles), triangles
 
 
