@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import re
 import secrets
@@ -13,7 +14,6 @@ import sqlite3
 import statistics
 from contextlib import contextmanager
 from dataclasses import dataclass
-from datetime import datetime
 from pathlib import Path
 
 from .compare import (Thresholds, counter_changes, counter_table, has_regression, judge_benchmark, load_note,
@@ -308,61 +308,131 @@ def check(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO, sus
 # --- the history page ---------------------------------------------------------
 
 
-def _date(text):
-    return datetime.fromisoformat(text)
+@dataclass(frozen=True)
+class HistoryMetric:
+    title: str  # the y axis
+    column: str  # the measurements' column its value is the median of
+    scale: float  # to the axis' unit
+    threshold: object  # Thresholds -> the relative change `history check` counts; None: any change counts
+
+
+# What the history page plots, a figure each (a selector picks one).
+HISTORY_METRICS = {
+    "rays": HistoryMetric("rays per second", "rays_per_second", 1.0, lambda t: t.speed),
+    "cpu": HistoryMetric("CPU time of the tracing threads per pass (ms)", "trace_cpu_seconds", 1e3, lambda t: t.speed),
+    "error": HistoryMetric("error rate", "error_rate", 1.0, None),
+    "build": HistoryMetric("build time (s)", "build_seconds", 1.0, lambda t: t.build),
+    "memory": HistoryMetric("memory (MiB)", "memory_bytes", 2.0**-20, lambda t: t.memory),
+}
+
+
+@dataclass(frozen=True)
+class RunPoint:
+    """One benchmark in one run of a machine's history."""
+
+    run: int  # the run's place on its machine, oldest 1
+    values: dict  # HISTORY_METRICS key -> the median over the run's repetitions (absent: not recorded)
+    reference: dict  # key -> the median of the earlier window's medians (absent: no earlier run has it)
+    regressed: bool  # as `history check` judged the run against its window
 
 
 def machine_series(conn, machine, window=10, thresholds=Thresholds()):
-    """{benchmark: [(date, median rays/s, is regression)]} over the machine's
-    runs, each run judged against its own window of earlier runs."""
+    """([label of each run: its place and commit], {benchmark: [RunPoint]})
+    over the machine's runs, each judged against its own window of earlier
+    runs."""
     runs = _runs(conn, machine)
     reps = [_repetitions(conn, r[0]) for r in runs]
-    rps = {}
-    for run_id, name, value in conn.execute(
-            "SELECT m.run_id, m.benchmark, m.rays_per_second FROM measurements m JOIN runs r ON r.id = m.run_id "
-            "WHERE r.machine_fingerprint = ? AND m.rays_per_second IS NOT NULL", (machine,)):
-        rps.setdefault((run_id, name), []).append(value)
-    out: dict[str, list] = {}
-    for i, (run_id, date, _, _) in enumerate(runs):
-        for name, new in reps[i].items():
+    medians = [{name: _medians(rs) for name, rs in run.items()} for run in reps]
+
+    def values(m):
+        return {k: m[h.column] * h.scale for k, h in HISTORY_METRICS.items() if m.get(h.column) is not None}
+
+    out: dict[str, list[RunPoint]] = {}
+    for i, run in enumerate(reps):
+        earlier = medians[max(0, i - window):i]
+        for name, new in run.items():
             v, changes = judge_against_window(name, new, reps[max(0, i - window):i], AUTO, thresholds)
-            if (run_id, name) in rps:
-                out.setdefault(name, []).append(
-                    (_date(date), statistics.median(rps[(run_id, name)]), has_regression([v] if v else [], changes)))
-    return out
+            before = [values(m[name]) for m in earlier if name in m]
+            reference = {k: statistics.median(b[k] for b in before if k in b)
+                         for k in HISTORY_METRICS if any(k in b for b in before)}
+            out.setdefault(name, []).append(RunPoint(i + 1, values(medians[i][name]), reference,
+                                                     has_regression([v] if v else [], changes)))
+    labels = [f"{i}\n{str(commit or '?')[:7]}" for i, (_, _, commit, _) in enumerate(runs, 1)]
+    return labels, out
 
 
-def history_figure(series: dict, palette: Palette):
-    """One panel per scene/size/rays/query/threads, a line per spec over run
-    dates, regressions marked."""
-    def group(name):
-        n = parse_name(name)
-        return "/".join(map(str, (n.scene, n.tris, n.rays, n.query, n.threads))) if n else name
+def _readable(name):
+    """A panel's title: the benchmark's scene, size, rays, query and threads, not its raw name."""
+    n = parse_name(name)
+    if n is None:
+        return name
+    size = "a mesh file" if n.tris == 0 else f"{n.tris:,} triangles asked"
+    return f"{n.scene} ({size}), {n.rays} rays, {n.query}, {n.threads} thread{'s' if n.threads > 1 else ''}"
 
-    def spec(name):
-        n = parse_name(name)
-        return n.spec if n else name
 
-    groups = group_by(series.items(), lambda kv: group(kv[0]))
+def history_figure(labels, series: dict, palette: Palette, metric: str, thresholds=Thresholds()):
+    """One panel per scene, size, rays, query and threads; a line per spec
+    over the runs (by place, labelled with the commit) on one of
+    HISTORY_METRICS, the band `history check`'s threshold spans around the
+    earlier window's median, regressions marked. None when no benchmark
+    recorded the metric."""
+    how = HISTORY_METRICS[metric]
+    groups = group_by([(name, [p for p in points if metric in p.values]) for name, points in series.items()
+                       if any(metric in p.values for p in points)], lambda kv: _readable(kv[0]))
+    if not groups:
+        return None
     fig, axes = panels(len(groups), ncols=2, width=6.5, height=3.8, legend_width=3.0)
+    step = max(1, math.ceil(len(labels) / 12))  # at most a dozen labelled runs on an axis
     for ax, (title, members) in zip(axes, groups.items()):
         for name, points in sorted(members):
-            dates, values, regressed = zip(*points)
-            ax.plot(dates, values, label=spec(name), **palette(spec(name)))
-            bad = [(d, v) for d, v, r in points if r]
+            spec = parse_name(name).spec if parse_name(name) else name
+            style = palette(spec)
+            ax.plot([p.run for p in points], [p.values[metric] for p in points], label=spec, **style)
+            if how.threshold is not None:
+                f = how.threshold(thresholds)
+                banded = [p for p in points if metric in p.reference]
+                if banded:
+                    ax.fill_between([p.run for p in banded], [p.reference[metric] / (1 + f) for p in banded],
+                                    [p.reference[metric] * (1 + f) for p in banded], color=style["color"], alpha=0.12,
+                                    linewidth=0, label=f"_threshold {spec}")
+            bad = [(p.run, p.values[metric]) for p in points if p.regressed]
             if bad:
                 ax.plot(*zip(*bad), linestyle="none", marker="X", markersize=13, color="black",
                         markerfacecolor="none", label="regression")
-        ax.set_yscale("log")
+        if metric != "error":
+            ax.set_yscale("log")
         ax.set_title(title, fontsize="medium")
-        ax.set_xlabel("run date")
-        ax.set_ylabel("rays per second")
+        ax.set_xlabel("run (place on this machine, commit)")
+        ax.set_ylabel(how.title)
+        ax.set_xticks(range(1, len(labels) + 1, step), labels[::step], fontsize="x-small")
         ax.grid(True, which="both", alpha=0.3)
-        for t in ax.get_xticklabels():
-            t.set_rotation(30)
-            t.set_horizontalalignment("right")
-    figure_legend(fig, axes)
+    figure_legend(fig, axes, palette)
     return fig
+
+
+def _metric_figures(labels, series, palette, folder, i) -> str:
+    """A machine's figure for each of HISTORY_METRICS, one shown at a time by a selector."""
+    t = Thresholds()
+    figures = []
+    for key, how in HISTORY_METRICS.items():
+        fig = history_figure(labels, series, palette, key, t)
+        if fig is not None:
+            save_figure(fig, folder, f"history-{i}-{key}")
+            figures.append((key, how))
+    options = "".join(f"<option value=\"{key}\">{e(how.title)}</option>" for key, how in figures)
+    switch = (f"document.querySelectorAll('img.history-{i}').forEach(function (img) "
+              "{ img.hidden = img.dataset.metric !== this.value; }, this)")
+    images = "".join(f"<img class=\"history-{i}\" data-metric=\"{key}\" src=\"history-{i}-{key}.png\" "
+                     f"alt=\"{e(how.title)} by run\"{'' if n == 0 else ' hidden'}>" for n, (key, how) in enumerate(figures))
+    return (f"<p class=\"caption\">Each benchmark's median per run, the runs in order with their commits. The band "
+            f"spans the median of the 10 earlier runs' medians, divided and multiplied by 1 + the threshold "
+            f"<code>history check</code> applies (speed {t.speed:.0%} on the most noise-resistant metric recorded, "
+            f"build time {t.build:.0%}, memory {t.memory:.0%}; any increase of wrong answers counts, so the error "
+            "rate has none); a point outside it is not a regression by itself. X marks a regression as "
+            "<code>history check</code> finds them: slower beyond the threshold with Mann-Whitney p &lt; 0.05 and "
+            "beyond every earlier run's median, more wrong answers, or a slower build or larger structure.</p>"
+            f"<p><label>metric <select id=\"history-metric-{i}\" onchange=\"{switch}\">{options}</select></label></p>"
+            f"{images}")
 
 
 def history_page(db, folder: Path, described: Catalogue) -> str:
@@ -385,20 +455,15 @@ def _history_page(db, folder: Path, described: Catalogue) -> str:
             runs = conn.execute("SELECT id, date, substr(git_commit, 1, 12), substr(sweep_sha256, 1, 12), file_name "
                                 "FROM runs WHERE machine_fingerprint = ? ORDER BY date DESC, id DESC",
                                 (machine,)).fetchall()
-            series = machine_series(conn, machine)
+            labels, series = machine_series(conn, machine)
             body.append(f"<h2>Machine {e(machine)} ({e(str(cpu))}), {len(runs)} run(s)</h2>")
             if series:
                 specs = {n.spec for n in map(parse_name, series) if n}
                 palette = Palette(described.families, {s: described.accelerator(s).family for s in specs})
-                fig = history_figure(series, palette)
-                save_figure(fig, folder, f"history-{i}")
-                body.append("<p class=\"caption\">Median rays per second per run; X marks a regression against its "
-                            "10 earlier runs, as <code>history check</code> finds them: slower by over "
-                            f"{Thresholds().speed:.0%} on the most noise-resistant metric recorded (Mann-Whitney p &lt; 0.05, beyond every earlier "
-                            "run's median), more wrong answers, or a slower build or larger structure.</p>"
-                            f"<img src=\"history-{i}.png\" alt=\"history of machine {e(machine)}\">")
+                body.append(_metric_figures(labels, series, palette, folder, i))
+            places = [[len(runs) - k, *run[1:]] for k, run in enumerate(runs)]  # the plots' run numbers
             body.append(sortable_table([("run", COUNT), ("date", TEXT), ("commit", TEXT), ("sweep SHA-256 (start)", TEXT),
-                                        ("file", TEXT)], runs, f"runs-{i}"))
+                                        ("file", TEXT)], places, f"runs-{i}"))
     finally:
         conn.close()
     return page("raybench history", "\n".join(body))

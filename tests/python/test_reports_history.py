@@ -6,8 +6,10 @@ earlier runs on the same machine only, and the report gains a history page."""
 
 import json
 import os
+import re
 import signal
 import sqlite3
+import statistics
 import subprocess
 import sys
 import time
@@ -15,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from test_reports import REPO, make_results, reports_cli, write
+from test_reports import REPO, chromium, make_results, reports_cli, write
 from test_reports_compare import SMALL, slowed
 
 from reports import history as history_module
@@ -134,11 +136,53 @@ def test_report_history_page(tmp_path):
     out = build_report([files[-1]], tmp_path / "report", history_db=db)
     assert 'href="history.html"' in (out / "index.html").read_text()
     assert "Machine 00112233aabbccdd" in (out / "history.html").read_text()
-    panels = json.loads((out / "history-0.json").read_text())["panels"]
-    series = {s["label"]: s for p in panels for s in p["series"] if "10000" in p["title"]}
-    assert len(series["bvh:split=sah-binned"]["x"]) == 7
+    page = (out / "history.html").read_text()
+    panels = json.loads((out / "history-0-rays.json").read_text())["panels"]
+    series = {s["label"]: s for p in panels for s in p["series"] if "10,000 triangles asked" in p["title"]}
+    assert series["bvh:split=sah-binned"]["x"] == [1, 2, 3, 4, 5, 6, 7]  # by run, not by date
     marks = series["regression"]
-    assert len(marks["x"]) == 1 and marks["x"][0] == series["bvh:split=sah-binned"]["x"][-1]
+    assert marks["x"] == [7]
+    # Every metric recorded has its figure (these results have no CPU time), one shown at a time; titles
+    # are readable, not benchmark names.
+    assert re.findall(r'<option value="(\w+)">', page) == ["rays", "error", "build", "memory"]
+    assert not (out / "history-0-cpu.png").exists()
+    assert re.findall(r'data-metric="(\w+)" src="history-0-\1.png"[^>]*?( hidden)?>', page) == [
+        ("rays", ""), ("error", " hidden"), ("build", " hidden"), ("memory", " hidden")]
+    assert all("/" not in p["title"] for p in panels)
+    # The selector shows the figure picked, and only it.
+    picked = out / "picked.html"
+    pick = ("var s = document.getElementById('history-metric-0'); s.value = 'build';"
+            "s.dispatchEvent(new Event('change'));")
+    picked.write_text(page.replace("</body>", f"<script>{pick}</script></body>"))
+    dom = chromium("--dump-dom", picked.as_uri()).stdout
+    shown = re.findall(r'<img class="history-0" data-metric="(\w+)"[^>]*>', dom)
+    hidden = re.findall(r'<img class="history-0" data-metric="(\w+)"[^>]*hidden[^>]*>', dom)
+    assert sorted(set(shown) - set(hidden)) == ["build"] and len(shown) == 4
+    # Runs are labelled by place and commit.
+    fig_labels = history_module.machine_series(sqlite3.connect(db), "00112233aabbccdd")[0]
+    commit = json.load(open(files[0]))["context"]["raybench_commit"][:7]
+    assert fig_labels == [f"{i}\n{commit}" for i in range(1, 8)]
+
+
+def test_history_threshold_band_spans_the_earlier_runs_median(tmp_path):
+    """The band at run i: the median of runs 1..i-1's medians, / and * (1 + threshold)."""
+    db = tmp_path / "h.sqlite"
+    files = [nightly(tmp_path, day, seed=day) for day in range(1, 5)]
+    for f in files:
+        history("add", f, "--db", db)
+    labels, series = history_module.machine_series(sqlite3.connect(db), "00112233aabbccdd")
+    name = next(n for n in series if "bvh:split=sah-binned" in n)
+    fig = history_module.history_figure(labels, series, history_module.Palette((), {}), "rays")
+    ax = next(ax for ax in fig.axes if ax.get_visible() and any(
+        ln.get_label() == "bvh:split=sah-binned" for ln in ax.get_lines()) and name.split("/")[0] in ax.get_title()
+        and f"{int(name.split('/')[1]):,} triangles" in ax.get_title() and name.split("/")[4] in ax.get_title())
+    band = next(c for c in ax.collections if c.get_label() == "_threshold bvh:split=sah-binned")
+    medians = [statistics.median(e["rays_per_second"] for e in json.load(open(f))["benchmarks"]
+                                 if e.get("run_name") == name and e["run_type"] == "iteration") for f in files]
+    reference = statistics.median(medians[:3])  # at run 4
+    top = max(v[1] for v in band.get_paths()[0].vertices if v[0] == 4)
+    bottom = min(v[1] for v in band.get_paths()[0].vertices if v[0] == 4)
+    assert (bottom, top) == pytest.approx((reference / 1.1, reference * 1.1))
 
 
 def test_unusable_db_exits_2(tmp_path):
