@@ -13,14 +13,15 @@ from .advise import Refused as AdviceRefused
 from .advise import Request, advise, render
 from .compare import METRIC_CHOICES, Refused, Thresholds, compare_files, has_regression
 from .history import HistoryError
-from .html import build_report
+from .html import Selection, build_report
 from .merge import merge_files
 from .model import BASELINE, QUERIES, ResultsError, load_results
 from .table import speed_table
 
 
 def cmd_build(args):
-    out = build_report(args.results, args.out, args.history, args.stability)
+    selection = Selection(*(tuple(v or ()) for v in (args.scene, args.spec, args.query)))
+    out = build_report(args.results, args.out, args.history, args.stability, selection, args.csv)
     print(f"report written to {out / 'index.html'}")
     return 0
 
@@ -130,6 +131,12 @@ def parser():
     b.add_argument("--out", required=True, help="report folder (replaced as a whole when done)")
     b.add_argument("--history", help="history database: adds history.html")
     b.add_argument("--stability", help="JSON of `raybench stability --out`: adds stability.html")
+    b.add_argument("--csv", metavar="DIR", help="also write DIR/benchmarks.csv: a row per benchmark shown")
+    b.add_argument("--scene", action="append", metavar="NAME",
+                   help="show only this scene (and its simplified meshes); repeat for more")
+    b.add_argument("--spec", action="append", metavar="SPEC",
+                   help="show only this structure: as the sweep wrote it, canonical, or a family; repeat for more")
+    b.add_argument("--query", action="append", choices=QUERIES, help="show only this query; repeat for both")
     b.set_defaults(run=cmd_build)
 
     def tests(sp, metric=True):

@@ -5,6 +5,8 @@ opens from disk: no server, no external resources."""
 
 from __future__ import annotations
 
+import csv
+import io
 import multiprocessing
 import os
 import shutil
@@ -13,13 +15,15 @@ import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
 from pathlib import Path
 
 from . import plots
 from .compare import Thresholds, load_note
 from .history import NothingCompared, check_run, history_page
-from .model import Catalogue, load_all
+from .model import COUNTERS, Catalogue, ResultsError, load_all, write_atomically
 from .page import COUNT, NUMBER, TEXT, e, page, save_figure, sortable_table
+from .plots.panels import quartiles
 from .stability import write_stability_page
 from .style import Palette
 
@@ -180,7 +184,28 @@ def verdict_section(results, history_db) -> str:
     return "<h2 id=\"verdict\">Regressions</h2>" + "".join(body) if body else ""
 
 
-def index_page(results, benchmarks, sections, palette, has_history, has_stability=False, verdict=""):
+@dataclass(frozen=True)
+class Selection:
+    """The benchmarks a report shows (`build --scene/--spec/--query`); an
+    empty tuple keeps every one."""
+
+    scenes: tuple[str, ...] = ()  # a scene also keeps its simplified meshes (scene@ratio)
+    specs: tuple[str, ...] = ()  # as the sweep wrote it, canonical, or a family
+    queries: tuple[str, ...] = ()
+
+    def keeps(self, b) -> bool:
+        return ((not self.scenes or b.scene in self.scenes or b.base_scene in self.scenes)
+                and (not self.specs or bool({b.spec, b.label, b.family} & set(self.specs)))
+                and (not self.queries or b.query in self.queries))
+
+    def __str__(self):
+        parts = [f"--{flag} {' '.join(values)}" for flag, values in
+                 (("scene", self.scenes), ("spec", self.specs), ("query", self.queries)) if values]
+        return ", ".join(parts)
+
+
+def index_page(results, benchmarks, sections, palette, has_history, has_stability=False, verdict="",
+               selection=Selection()):
     nav = "".join(f"<a href=\"#{sid}\">{e(title)}</a>" for sid, title, _ in sections)
     nav += "<a href=\"#benchmarks\">All benchmarks</a>"
     if has_history:
@@ -189,7 +214,8 @@ def index_page(results, benchmarks, sections, palette, has_history, has_stabilit
         nav += "<a href=\"stability.html\">Numerical stability</a>"
     body = [
         "<h1>raybench report</h1>",
-        f"<p>{len(benchmarks)} benchmarks from {len(results)} result file{'s' if len(results) != 1 else ''}. "
+        f"<p>{len(benchmarks)} benchmarks from {len(results)} result file{'s' if len(results) != 1 else ''}"
+        f"{f', those {e(str(selection))} keeps' if str(selection) else ''}. "
         f"Colours: {family_key(palette, {b.family for b in benchmarks})}</p>",
         f"<nav>{nav}</nav>",
         verdict,
@@ -213,12 +239,44 @@ def replace_dir(built: Path, out: Path):
         shutil.rmtree(old)
 
 
-def build_report(result_paths, out, history_db=None, stability=None):
+# The tidy CSV of `build --csv`: one row per benchmark, its identity, its
+# wall time's median, quartiles and CV over the repetitions, the error rate
+# and the median of every counter not already among those (blank where not
+# written).
+IDENTITY = ("file", "benchmark", "scene", "triangles", "ray_kind", "spec", "canonical_spec", "family", "query",
+            "threads", "repetitions")
+CSV_COUNTERS = tuple(c for c in COUNTERS if c not in IDENTITY)
+CSV_COLUMNS = (*IDENTITY, "median_ms", "q1_ms", "q3_ms", "cv_percent", "error_rate", *CSV_COUNTERS)
+
+
+def write_csv(benchmarks, folder: Path):
+    """folder/benchmarks.csv (CSV_COLUMNS), written atomically."""
+    rows = io.StringIO()
+    out = csv.writer(rows, lineterminator="\n")
+    out.writerow(CSV_COLUMNS)
+    for b in benchmarks:
+        q1, q3 = quartiles(b.real_time_ms) or (b.median_ms, b.median_ms)
+        out.writerow([os.path.basename(b.source), b.name, b.scene, int(b.triangles), b.rays, b.spec, b.label,
+                      b.family, b.query, b.threads, len(b.real_time_ms), repr(b.median_ms), repr(q1), repr(q3),
+                      *("" if v is None else repr(v) for v in (time_cv(b), b.error_rate,
+                                                               *map(b.counter, CSV_COUNTERS)))])
+    folder.mkdir(parents=True, exist_ok=True)
+    write_atomically(folder / "benchmarks.csv", rows.getvalue())
+
+
+def build_report(result_paths, out, history_db=None, stability=None, selection=Selection(), csv_dir=None):
+    """The report of the benchmarks `selection` keeps (ResultsError when it
+    keeps none); with csv_dir, their CSV there too."""
     out = Path(out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
     try:
         results, benchmarks = load_all(result_paths)
+        benchmarks = [b for b in benchmarks if selection.keeps(b)]
+        if not benchmarks:
+            raise ResultsError(f"no benchmark of {', '.join(map(str, result_paths))} matches {selection}")
+        if csv_dir is not None:
+            write_csv(benchmarks, Path(csv_dir))
         described = Catalogue.merged(r.catalogue for r in results)
         palette = Palette.of(benchmarks, described.families)
         if stability is not None:  # before the plots: a bad file fails fast
@@ -227,7 +285,8 @@ def build_report(result_paths, out, history_db=None, stability=None):
         if history_db is not None:
             (tmp / "history.html").write_text(history_page(history_db, tmp, described), encoding="utf-8")
         (tmp / "index.html").write_text(index_page(results, benchmarks, sections, palette, history_db is not None,
-                                                   stability is not None, verdict_section(results, history_db)),
+                                                   stability is not None, verdict_section(results, history_db),
+                                                   selection),
                                         encoding="utf-8")
         os.chmod(tmp, 0o755)  # mkdtemp makes it private
         replace_dir(tmp, out)

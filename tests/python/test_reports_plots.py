@@ -1,17 +1,20 @@
 """What the report's plots must show honestly (issue 16), each property
 checked against values computed here from the result JSON: the spread of
 the repetitions, a panel per family in one legend order, the speed-accuracy
-front, the total time's break-even points and the table's noisy entries."""
+front, the total time's break-even points, the table's noisy entries, the
+CSV and the filters of `reports build`."""
 
 import copy
+import csv
 import io
+import json
 import re
 import statistics
 
 import pytest
 from matplotlib.colors import to_hex
 
-from test_reports import RAYS, REPO, chromium, make_results, write
+from test_reports import RAYS, REPO, chromium, make_results, reports_cli, write
 
 from reports import plots
 from reports.html import NOISY_CV, build_report
@@ -374,3 +377,55 @@ def test_report_screenshot_shows_drawn_plots(tmp_path, noisy):
     assert all(colour_pixels(tmp_path / "blank.png", COLORS[LEGACY_FAMILIES.index(f)]) < 400 for f in families)
     for png in report.glob("*.png"):  # every plot, whether or not the window shows it
         assert sum(colour_pixels(png, COLORS[LEGACY_FAMILIES.index(f)]) for f in families) > 300, png.name
+
+
+def test_csv_rows_are_the_results_medians(tmp_path):
+    data = make_results(reps=4, noise=0.05, specs=SOME[:5], tris=[1000, 10000], threads=(1,))
+    path = write(tmp_path / "r.json", data)
+    reports_cli("build", path, "--out", tmp_path / "report", "--csv", tmp_path / "csv")
+    rows = list(csv.DictReader(open(tmp_path / "csv" / "benchmarks.csv")))
+    names = {e["run_name"] for e in data["benchmarks"]}
+    assert sorted(r["benchmark"] for r in rows) == sorted(names)
+    for r in rows:
+        ms = repetitions(data, r["benchmark"], "real_time")
+        assert float(r["median_ms"]) == pytest.approx(statistics.median(ms), rel=1e-12)
+        assert (float(r["q1_ms"]), float(r["q3_ms"])) == pytest.approx(iqr(ms), rel=1e-12)
+        assert float(r["cv_percent"]) == pytest.approx(statistics.stdev(ms) / statistics.fmean(ms) * 100)
+        assert float(r["rays_per_second"]) == pytest.approx(
+            statistics.median(repetitions(data, r["benchmark"], "rays_per_second")), rel=1e-12)
+        median = next(e for e in data["benchmarks"] if e["name"] == r["benchmark"] + "_median")
+        assert int(r["triangles"]) == median["triangles"] and r["file"] == "r.json"
+        assert float(r["build_seconds"]) == pytest.approx(median["build_seconds"], rel=1e-12)
+        assert r["error_rate"] and float(r["error_rate"]) == median["misses"] / RAYS
+        assert (r["nodes_per_ray"] == "") == r["spec"].startswith(("embree", "cgal"))  # blank: not written
+
+
+@pytest.mark.parametrize("flags, keep", [
+    (["--scene", "sphere"], lambda n: n.split("/")[0] in ("sphere", "sphere@0.5")),
+    (["--scene", "sphere@0.5", "--query", "any"], lambda n: n.startswith("sphere@0.5/") and n.endswith("/any/1")),
+    (["--spec", "bvh", "--spec", "grid:res=8"], lambda n: n.split("/")[3] in ("bvh:split=median", "grid:res=8")),
+    (["--spec", "kdtree:split=sah,kernel=mt,leaf=8"], lambda n: n.split("/")[3] == "kdtree:split=sah"),
+])
+def test_filters_keep_exactly_the_matching_benchmarks(tmp_path, flags, keep):
+    data = make_results(reps=2, specs=SOME[:5], tris=[1000], threads=(1,))
+    data = simplified(data, 0.5, 2.0, 0.01)
+    data["benchmarks"] += [dict(e, name=e["name"].replace("sphere", "torus", 1),
+                                run_name=e["run_name"].replace("sphere", "torus", 1))
+                           for e in make_results(reps=2, specs=SOME[:5], tris=[1000], threads=(1,))["benchmarks"]]
+    path = write(tmp_path / "r.json", data)
+    reports_cli("build", path, "--out", tmp_path / "report", "--csv", tmp_path / "csv", *flags)
+    expected = sorted(n for n in {e["run_name"] for e in data["benchmarks"]} if keep(n))
+    assert expected
+    assert sorted(table_rows((tmp_path / "report" / "index.html").read_text())) == expected
+    assert sorted(r["benchmark"] for r in csv.DictReader(open(tmp_path / "csv" / "benchmarks.csv"))) == expected
+    specs = {n.split("/")[3] for n in expected}
+    plotted = {ln["label"] for p in json.loads((tmp_path / "report" / "throughput.json").read_text())["panels"]
+               for ln in p["series"]}
+    assert plotted == specs
+
+
+def test_a_filter_that_keeps_nothing_is_an_error(tmp_path):
+    path = write(tmp_path / "r.json", make_results(reps=2, specs=SOME[:2], tris=[1000], threads=(1,)))
+    r = reports_cli("build", path, "--out", tmp_path / "report", "--scene", "teapot", ok=False)
+    assert r.returncode == 2 and "matches --scene teapot" in r.stderr
+    assert not (tmp_path / "report").exists()
