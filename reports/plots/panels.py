@@ -136,11 +136,6 @@ def _spreads(ax):
     return out
 
 
-def _plain(v):
-    """A plotted value as JSON: dates as ISO 8601 text, numbers as floats."""
-    return v.isoformat() if hasattr(v, "isoformat") else float(v)
-
-
 def series(fig) -> list[dict]:
     """The labelled lines of each visible panel: what the figure shows, as
     data; a line with error bars also has the quartiles they span (y_q1,
@@ -154,8 +149,8 @@ def series(fig) -> list[dict]:
         for ln in ax.get_lines():
             if ln.get_label().startswith("_"):
                 continue
-            line = {"label": ln.get_label(), "x": [_plain(v) for v in ln.get_xdata()],
-                    "y": [_plain(v) for v in ln.get_ydata()], "alpha": ln.get_alpha()}
+            line = {"label": ln.get_label(), "x": [float(v) for v in ln.get_xdata()],
+                    "y": [float(v) for v in ln.get_ydata()], "alpha": ln.get_alpha()}
             if ln in spreads:
                 line["y_q1"], line["y_q3"] = spreads[ln]
             lines.append(line)
@@ -185,7 +180,7 @@ def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=
     MAX_LINES specs takes several panels), the same family in the same place
     in every block; y shared within a block and x across the figure, so a
     block compares one group across families on one scale. A family a group
-    lacks leaves its panel empty. Returns the figure and [(axes, key,
+    lacks leaves its place blank. Returns the figure and [(axes, key,
     benchmarks)]."""
     places = []  # (family, its specs in this panel), the same for every group
     for family in palette.families:
@@ -218,7 +213,7 @@ def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=
 
 
 def size_figure(benchmarks, palette, value, key, title, ylabel, logy=True):
-    """Small multiples (a row per key(b) group, a panel per family) of one
+    """Small multiples (a block per key(b) group, a panel per family) of one
     line per spec: value(b), a list of its repetitions' values, against the
     triangle count, a median with the repetitions' inter-quartile range;
     None when no benchmark has a value (an empty list)."""
