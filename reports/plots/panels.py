@@ -178,8 +178,8 @@ def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=
     """A block of panels per group ({key: benchmarks}), one panel per family
     in the registry's order, MAX_COLUMNS to a row (a family with more than
     MAX_LINES specs takes several panels), the same family in the same place
-    in every block; y shared within a block and x across the figure, so a
-    block compares one group across families on one scale. A family a group
+    in every block; x and y shared within a block, so a block compares one
+    group across families on one scale. A family a group
     lacks leaves its place blank. Returns the figure and [(axes, key,
     benchmarks)]."""
     places = []  # (family, its specs in this panel), the same for every group
@@ -189,21 +189,22 @@ def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=
     ncols = min(len(places), MAX_COLUMNS)
     rows_per_group = math.ceil(len(places) / ncols)
     fig = Figure(figsize=(width * ncols + legend_width, height * rows_per_group * len(groups)), layout="constrained")
-    grid = fig.subplots(rows_per_group * len(groups), ncols, squeeze=False, sharex="all")
+    grid = fig.subplots(rows_per_group * len(groups), ncols, squeeze=False)
     cells = []
     for g, (key, bs) in enumerate(groups.items()):
         block = grid[g * rows_per_group:(g + 1) * rows_per_group].ravel()
         for ax in block[len(places):]:
-            ax.set_visible(False)
+            fig.delaxes(ax)  # removed, not hidden: the layout measures every axes it holds
         shared = None
         for ax, (family, specs) in zip(block, places):
             members = [b for b in bs if b.spec in specs]
             if not members:
-                ax.set_visible(False)
+                fig.delaxes(ax)
                 continue
             if shared is None:
                 shared = ax
-            else:
+            else:  # within a block only: matplotlib lays out shared axes' ticks in time quadratic in their number
+                ax.sharex(shared)
                 ax.sharey(shared)
             ax.set_title(f"{family}: {title(key)}", fontsize="small")
             ax.tick_params(labelbottom=True, labelleft=True)  # shared, yet each panel reads alone
