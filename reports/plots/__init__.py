@@ -43,7 +43,7 @@ def watertight_note(benchmarks):
 
 
 SMALL_MULTIPLES = ("A panel per structure family (in the registry's order), the panels of one scene sharing "
-                   "their y axis.")
+                   "their axes.")
 SPREAD = "Points are medians of the repetitions; bars span their inter-quartile range."
 
 ALL = [

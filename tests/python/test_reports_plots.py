@@ -268,10 +268,16 @@ def test_a_real_tradeoff_sweep_shows_a_front_for_every_scene(cli, tmp_path):
         assert_whole_markers_inside(fig, ax, got.values())
     report = build_report([results], tmp_path / "report")
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    chromium(f"--screenshot={SCREENSHOTS / 'tradeoff-front.png'}", "--window-size=1280,1400",
-             (report / "index.html").as_uri() + "#speed_accuracy_front")
     chromium(f"--screenshot={SCREENSHOTS / 'tradeoff-report.png'}", "--window-size=1280,3000",
              (report / "index.html").as_uri())
+    # The front alone, as the report shows it (a screenshot of the page scrolled to it comes out blank).
+    alone = report / "front-alone.html"
+    alone.write_text("<!DOCTYPE html><body style=\"margin:0\"><img src=\"speed_accuracy_front.png\" "
+                     "style=\"width:1280px\"></body>")
+    shot = SCREENSHOTS / "tradeoff-front.png"
+    chromium(f"--screenshot={shot}", "--window-size=1280,1000", alone.as_uri())
+    for family in ("bvh", "embree"):  # filled on the front in both scenes
+        assert colour_pixels(shot, COLORS[LEGACY_FAMILIES.index(family)]) > 100, family
 
 
 def test_break_even_crosses_only_where_a_sah_build_pays(noisy, drawn, tmp_path):
