@@ -5,20 +5,25 @@ opens from disk: no server, no external resources."""
 
 from __future__ import annotations
 
+import csv
+import io
 import multiprocessing
 import os
 import shutil
+import statistics
 import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
 from pathlib import Path
 
 from . import plots
 from .compare import Thresholds, load_note
 from .history import NothingCompared, check_run, history_page
-from .model import Catalogue, load_all
+from .model import COUNTERS, Catalogue, ResultsError, load_all, write_atomically
 from .page import COUNT, NUMBER, TEXT, e, page, save_figure, sortable_table
+from .plots.panels import quartiles
 from .stability import write_stability_page
 from .style import Palette
 
@@ -57,18 +62,44 @@ def context_table(results):
     return f"<table class=\"context\">{head}{''.join(rows)}</table>"
 
 
+# A benchmark whose repetitions vary by more than half the slowdown that
+# `compare` and `history check` count as a regression cannot show such a
+# change apart from its own noise: the table flags it.
+NOISY_CV = Thresholds().speed / 2
+
+
+def time_cv(b):
+    """The coefficient of variation of the wall time per pass over the
+    repetitions (standard deviation / mean, as Google Benchmark's _cv
+    aggregate), in %; None for a single repetition."""
+    ms = b.real_time_ms
+    return statistics.stdev(ms) / statistics.mean(ms) * 100 if len(ms) >= 2 and statistics.mean(ms) else None
+
+
+def _noisy(cv_percent):
+    return "noisy" if cv_percent > NOISY_CV * 100 else ""
+
+
 BENCHMARK_COLUMNS = [
     ("scene", TEXT), ("triangles", COUNT), ("ray kind", TEXT), ("spec", TEXT), ("query", TEXT), ("threads", COUNT),
-    ("median time of a pass over all rays (ms)", NUMBER), ("repetitions", COUNT), ("Mrays/s", NUMBER),
+    ("median time of a pass over all rays (ms)", NUMBER), ("repetitions", COUNT), ("CV (%)", "{:.1f}", _noisy),
+    ("Mrays/s", NUMBER),
     ("build (s)", NUMBER), ("memory (MiB)", NUMBER), ("bytes/triangle", NUMBER), ("nodes/ray", NUMBER),
     ("triangles/ray", NUMBER), ("SAH cost", NUMBER), ("error rate", NUMBER), ("max rel. t error", NUMBER),
     ("p99 rel. t error", NUMBER),
 ]
 
 
+TABLE_CAPTION = (
+    "Click a column to sort. CV: the coefficient of variation (standard deviation / mean) of the wall time per "
+    f"pass over the repetitions. Above {NOISY_CV:.0%} an entry is flagged noisy: that is half the "
+    f"{Thresholds().speed:.0%} slowdown compare and history check count as a regression, and repetitions that "
+    "vary so much cannot show such a change apart from their own noise.")
+
+
 def benchmark_row(b):
     mem, rate = b.counter("memory_bytes"), b.counter("rays_per_second")
-    return [b.scene, b.triangles, b.rays, b.spec, b.query, b.threads, b.median_ms, len(b.real_time_ms),
+    return [b.scene, b.triangles, b.rays, b.spec, b.query, b.threads, b.median_ms, len(b.real_time_ms), time_cv(b),
             None if rate is None else rate / 1e6, b.counter("build_seconds"), None if mem is None else mem / 2**20,
             b.counter("bytes_per_triangle"), b.counter("nodes_per_ray"), b.counter("tris_per_ray"),
             b.counter("sah_cost"), b.error_rate, b.counter("max_rel_t_error"), b.counter("p99_rel_t_error")]
@@ -153,7 +184,28 @@ def verdict_section(results, history_db) -> str:
     return "<h2 id=\"verdict\">Regressions</h2>" + "".join(body) if body else ""
 
 
-def index_page(results, benchmarks, sections, palette, has_history, has_stability=False, verdict=""):
+@dataclass(frozen=True)
+class Selection:
+    """The benchmarks a report shows (`build --scene/--spec/--query`); an
+    empty tuple keeps every one."""
+
+    scenes: tuple[str, ...] = ()  # a scene also keeps its simplified meshes (scene@ratio)
+    specs: tuple[str, ...] = ()  # as the sweep wrote it, canonical, or a family
+    queries: tuple[str, ...] = ()
+
+    def keeps(self, b) -> bool:
+        return ((not self.scenes or b.scene in self.scenes or b.base_scene in self.scenes)
+                and (not self.specs or bool({b.spec, b.label, b.family} & set(self.specs)))
+                and (not self.queries or b.query in self.queries))
+
+    def __str__(self):
+        parts = [f"--{flag} {' '.join(values)}" for flag, values in
+                 (("scene", self.scenes), ("spec", self.specs), ("query", self.queries)) if values]
+        return ", ".join(parts)
+
+
+def index_page(results, benchmarks, sections, palette, has_history, has_stability=False, verdict="",
+               selection=Selection()):
     nav = "".join(f"<a href=\"#{sid}\">{e(title)}</a>" for sid, title, _ in sections)
     nav += "<a href=\"#benchmarks\">All benchmarks</a>"
     if has_history:
@@ -162,7 +214,8 @@ def index_page(results, benchmarks, sections, palette, has_history, has_stabilit
         nav += "<a href=\"stability.html\">Numerical stability</a>"
     body = [
         "<h1>raybench report</h1>",
-        f"<p>{len(benchmarks)} benchmarks from {len(results)} result file{'s' if len(results) != 1 else ''}. "
+        f"<p>{len(benchmarks)} benchmarks from {len(results)} result file{'s' if len(results) != 1 else ''}"
+        f"{f', those {e(str(selection))} keeps' if str(selection) else ''}. "
         f"Colours: {family_key(palette, {b.family for b in benchmarks})}</p>",
         f"<nav>{nav}</nav>",
         verdict,
@@ -170,7 +223,7 @@ def index_page(results, benchmarks, sections, palette, has_history, has_stabilit
     ]
     for sid, title, content in sections:
         body += [f"<h2 id=\"{sid}\">{e(title)}</h2>", content]
-    body += ["<h2 id=\"benchmarks\">All benchmarks</h2><p class=\"caption\">Click a column to sort.</p>",
+    body += ["<h2 id=\"benchmarks\">All benchmarks</h2>", f"<p class=\"caption\">{e(TABLE_CAPTION)}</p>",
              sortable_table(BENCHMARK_COLUMNS, [benchmark_row(b) for b in benchmarks], "all-benchmarks")]
     return page("raybench report", "\n".join(body))
 
@@ -186,12 +239,44 @@ def replace_dir(built: Path, out: Path):
         shutil.rmtree(old)
 
 
-def build_report(result_paths, out, history_db=None, stability=None):
+# The tidy CSV of `build --csv`: one row per benchmark, its identity, its
+# wall time's median, quartiles and CV over the repetitions, the error rate
+# and the median of every counter not already among those (blank where not
+# written).
+IDENTITY = ("file", "benchmark", "scene", "triangles", "ray_kind", "spec", "canonical_spec", "family", "query",
+            "threads", "repetitions")
+CSV_COUNTERS = tuple(c for c in COUNTERS if c not in IDENTITY)
+CSV_COLUMNS = (*IDENTITY, "median_ms", "q1_ms", "q3_ms", "cv_percent", "error_rate", *CSV_COUNTERS)
+
+
+def write_csv(benchmarks, folder: Path):
+    """folder/benchmarks.csv (CSV_COLUMNS), written atomically."""
+    rows = io.StringIO()
+    out = csv.writer(rows, lineterminator="\n")
+    out.writerow(CSV_COLUMNS)
+    for b in benchmarks:
+        q1, q3 = quartiles(b.real_time_ms) or (b.median_ms, b.median_ms)
+        out.writerow([os.path.basename(b.source), b.name, b.scene, int(b.triangles), b.rays, b.spec, b.label,
+                      b.family, b.query, b.threads, len(b.real_time_ms), repr(b.median_ms), repr(q1), repr(q3),
+                      *("" if v is None else repr(v) for v in (time_cv(b), b.error_rate,
+                                                               *map(b.counter, CSV_COUNTERS)))])
+    folder.mkdir(parents=True, exist_ok=True)
+    write_atomically(folder / "benchmarks.csv", rows.getvalue())
+
+
+def build_report(result_paths, out, history_db=None, stability=None, selection=Selection(), csv_dir=None):
+    """The report of the benchmarks `selection` keeps (ResultsError when it
+    keeps none); with csv_dir, their CSV there too."""
     out = Path(out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
     try:
         results, benchmarks = load_all(result_paths)
+        benchmarks = [b for b in benchmarks if selection.keeps(b)]
+        if not benchmarks:
+            raise ResultsError(f"no benchmark of {', '.join(map(str, result_paths))} matches {selection}")
+        if csv_dir is not None:
+            write_csv(benchmarks, Path(csv_dir))
         described = Catalogue.merged(r.catalogue for r in results)
         palette = Palette.of(benchmarks, described.families)
         if stability is not None:  # before the plots: a bad file fails fast
@@ -200,7 +285,8 @@ def build_report(result_paths, out, history_db=None, stability=None):
         if history_db is not None:
             (tmp / "history.html").write_text(history_page(history_db, tmp, described), encoding="utf-8")
         (tmp / "index.html").write_text(index_page(results, benchmarks, sections, palette, history_db is not None,
-                                                   stability is not None, verdict_section(results, history_db)),
+                                                   stability is not None, verdict_section(results, history_db),
+                                                   selection),
                                         encoding="utf-8")
         os.chmod(tmp, 0o755)  # mkdtemp makes it private
         replace_dir(tmp, out)
