@@ -35,11 +35,12 @@ if(RAYBENCH_MARCH)
   add_compile_options(-march=${RAYBENCH_MARCH})
 endif()
 # valgrind, which counts the instructions of `bench --instructions`, emulates
-# no AVX-512: a build for it leaves AVX-512 out. The timed build keeps it:
-# raybench's own SIMD code is written for 4 and 8 lanes, but GCC's use of
-# AVX-512's registers and masks still gains it 5-13% on an AVX-512 Xeon
-# (PERFORMANCE.md, "AVX-512").
-option(RAYBENCH_AVX512 "Let the compiler use AVX-512 where RAYBENCH_MARCH has it (valgrind cannot run such a build)" ON)
+# no AVX-512, so by default the compiler is kept from it: the binary that is
+# timed is then the one that is counted, and one build serves the tests of
+# both. raybench's SIMD code is written for 4 and 8 lanes; GCC's own use of
+# AVX-512 gains it a median 1-13% on an AVX-512 Xeon (PERFORMANCE.md,
+# "AVX-512"), which ON buys back at the price of the counts.
+option(RAYBENCH_AVX512 "Let the compiler use AVX-512 where RAYBENCH_MARCH has it (valgrind cannot run such a build)" OFF)
 if(NOT RAYBENCH_AVX512)
   add_compile_options(-mno-avx512f)
 endif()

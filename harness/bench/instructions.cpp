@@ -19,9 +19,8 @@ namespace raybench {
 void check_countable() {
 #ifdef __AVX512F__
     throw std::runtime_error(
-        "bench --instructions: this raybench is compiled with AVX-512, which valgrind does not emulate; count with "
-        "a build without it (cmake -DRAYBENCH_AVX512=OFF; `scripts/nightly --instructions` makes one in "
-        "build-counted/)");
+        "bench --instructions: this raybench is compiled with AVX-512 (RAYBENCH_AVX512=ON), which valgrind does not "
+        "emulate; count with a build without it (-DRAYBENCH_AVX512=OFF, the default)");
 #endif
 }
 

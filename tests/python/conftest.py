@@ -40,18 +40,6 @@ def raybench_bin():
 
 
 @pytest.fixture(scope="session")
-def counted_bin(raybench_bin):
-    """A raybench valgrind can run, for `bench --instructions`: valgrind
-    emulates no AVX-512, so on an AVX-512 CPU it is a build without it
-    (scripts/test makes build-counted/ and sets RAYBENCH_COUNTED_BIN)."""
-    path = Path(os.environ.get("RAYBENCH_COUNTED_BIN", raybench_bin))
-    if not (path.is_file() and os.access(path, os.X_OK)):
-        pytest.fail(f"raybench program not found at {path}: run `bash scripts/test` or set RAYBENCH_COUNTED_BIN",
-                    pytrace=False)
-    return path
-
-
-@pytest.fixture(scope="session")
 def cli(raybench_bin):
     """cli(*args, ok=True): runs raybench; with ok, a non-zero exit fails the
     test showing stderr."""

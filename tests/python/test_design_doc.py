@@ -89,11 +89,11 @@ def documented(names):
 
 
 @pytest.fixture(scope="module")
-def results(counted_bin, tmp_path_factory):
-    """A run that writes every counter: with --instructions, so by a build valgrind can run."""
+def results(raybench_bin, tmp_path_factory):
+    """A run that writes every counter (--instructions too)."""
     tmp = tmp_path_factory.mktemp("design_bench")
     (tmp / "sweep.toml").write_text(SWEEP)
-    subprocess.run([str(counted_bin), "bench", "--config", str(tmp / "sweep.toml"), "--out", str(tmp / "results.json"),
+    subprocess.run([str(raybench_bin), "bench", "--config", str(tmp / "sweep.toml"), "--out", str(tmp / "results.json"),
                     "--cache", str(tmp / "cache"), "--instructions"], check=True, capture_output=True)
     return json.loads((tmp / "results.json").read_text())
 

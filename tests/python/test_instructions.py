@@ -43,9 +43,9 @@ def counts(path):
 
 
 @pytest.fixture(scope="module")
-def two_runs(counted_bin, tmp_path_factory):
+def two_runs(raybench_bin, tmp_path_factory):
     folder = tmp_path_factory.mktemp("instructions")
-    return [bench(counted_bin, folder, f"run-{i}", SWEEP, folder / "cache", flags=COUNTED) for i in range(2)]
+    return [bench(raybench_bin, folder, f"run-{i}", SWEEP, folder / "cache", flags=COUNTED) for i in range(2)]
 
 
 def test_every_repetition_carries_one_count_that_the_next_run_repeats(two_runs):
@@ -89,18 +89,18 @@ SHORTER_NAMES = {k.replace("/20000/", "/5000/"): v.replace("/20000/", "/5000/") 
 
 
 @pytest.fixture(scope="module")
-def counted_runs(counted_bin, tmp_path_factory):
+def counted_runs(raybench_bin, tmp_path_factory):
     """Three identical counted runs of the trial's nightly for a history, a
     fourth beside a busy process, and the costlier work under their names."""
     folder = tmp_path_factory.mktemp("counted")
     cache = folder / "cache"
     nightly = shorter(NIGHTLY)
-    history = [bench(counted_bin, folder, f"same-{i}", nightly, cache, flags=COUNTED) for i in range(3)]
+    history = [bench(raybench_bin, folder, f"same-{i}", nightly, cache, flags=COUNTED) for i in range(3)]
     db = folder / "history.sqlite"
     for run in history:
         reports_cli("history", "add", run, "--db", db)
-    return {"db": db, "busy": busy_bench(counted_bin, folder, "busy", nightly, cache, flags=COUNTED),
-            "costlier": renamed_run(counted_bin, folder, "costlier", shorter(COSTLIER), SHORTER_NAMES, cache,
+    return {"db": db, "busy": busy_bench(raybench_bin, folder, "busy", nightly, cache, flags=COUNTED),
+            "costlier": renamed_run(raybench_bin, folder, "costlier", shorter(COSTLIER), SHORTER_NAMES, cache,
                                     flags=COUNTED)}
 
 
@@ -123,10 +123,10 @@ def test_costlier_tracing_and_building_are_flagged_in_instructions(counted_runs,
     assert (bigger, "build_instructions_per_triangle") in {(row[0], row[1]) for row in counter_rows(r.stdout)}
 
 
-def test_without_valgrind_the_flag_is_a_one_line_error(counted_bin, tmp_path):
+def test_without_valgrind_the_flag_is_a_one_line_error(raybench_bin, tmp_path):
     (tmp_path / "s.toml").write_text(SWEEP)
     out = tmp_path / "res.json"
-    r = subprocess.run([str(counted_bin), "bench", "--config", str(tmp_path / "s.toml"), "--out", str(out),
+    r = subprocess.run([str(raybench_bin), "bench", "--config", str(tmp_path / "s.toml"), "--out", str(out),
                         "--cache", str(tmp_path / "cache"), "--instructions"],
                        capture_output=True, text=True, env={**os.environ, "PATH": str(tmp_path)})
     assert r.returncode == 1, r.stderr
@@ -134,16 +134,3 @@ def test_without_valgrind_the_flag_is_a_one_line_error(counted_bin, tmp_path):
     assert last.startswith("raybench: error: bench --instructions: cannot start valgrind"), r.stderr
     assert not out.exists()
 
-
-def test_a_build_valgrind_cannot_run_says_so_before_anything_runs(raybench_bin, tmp_path):
-    tiny = SWEEP.replace("tris = [1000, 2000]", "tris = 100").replace("ray_count = 2000", "ray_count = 100")
-    (tmp_path / "s.toml").write_text(tiny.replace('"brute", ', "").replace(', "embree:quality=medium"', ""))
-    run = [str(raybench_bin), "bench", "--config", str(tmp_path / "s.toml"), "--cache", str(tmp_path / "cache")]
-    subprocess.run([*run, "--threads", "1", "--out", str(tmp_path / "plain.json")], capture_output=True, check=True)
-    isa = json.loads((tmp_path / "plain.json").read_text())["context"]["raybench_isa"]
-    r = subprocess.run([*run, "--instructions", "--out", str(tmp_path / "res.json")], capture_output=True, text=True)
-    if isa == "x86-64-v4":  # compiled with AVX-512: refused at once, before any scene is made
-        assert r.returncode == 1 and r.stderr.count("\n") == 1, r.stderr
-        assert "compiled with AVX-512" in r.stderr and not (tmp_path / "res.json").exists()
-    else:  # the build is countable itself
-        assert r.returncode == 0, r.stderr
