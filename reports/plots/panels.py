@@ -87,7 +87,9 @@ def figure_legend(fig, axes, palette=None):
             seen.setdefault(l, h)
     labels = palette.ordered(seen) if palette else list(seen)
     if labels:
-        legend = fig.legend([seen[l] for l in labels], labels, loc="outside right upper", fontsize="small")
+        # Constrained layout makes room outside the panels; fixed margins keep it (small_multiples).
+        loc = "outside right upper" if fig.get_layout_engine() else "upper right"
+        legend = fig.legend([seen[l] for l in labels], labels, loc=loc, fontsize="small")
         for handle in legend.legend_handles:
             handle.set_alpha(1.0)  # a point faded in a panel is still its spec's key
 
@@ -174,6 +176,20 @@ MAX_LINES = 6  # per panel: a family with more specs continues in the next panel
 MAX_COLUMNS = 3  # a group's panels wrap onto further rows beyond these
 
 
+# Room around each panel, in inches: its y tick labels and label on the
+# left, its x tick labels and label below, its title above.
+PANEL_LEFT, PANEL_RIGHT, PANEL_BOTTOM, PANEL_TOP = 0.85, 0.15, 0.6, 0.35
+
+
+def panel_margins(fig_width, fig_height, ncols, nrows, width, height, legend_width):
+    """GridSpec keywords for panels of width x height inches each, whatever
+    the figure's size, with legend_width inches on the right for the legend."""
+    axes_w, axes_h = width - PANEL_LEFT - PANEL_RIGHT, height - PANEL_BOTTOM - PANEL_TOP
+    return {"left": PANEL_LEFT / fig_width, "right": 1 - (PANEL_RIGHT + legend_width) / fig_width,
+            "bottom": PANEL_BOTTOM / fig_height, "top": 1 - PANEL_TOP / fig_height,
+            "wspace": (PANEL_LEFT + PANEL_RIGHT) / axes_w, "hspace": (PANEL_BOTTOM + PANEL_TOP) / axes_h}
+
+
 def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=3.2):
     """A block of panels per group ({key: benchmarks}), one panel per family
     in the registry's order, MAX_COLUMNS to a row (a family with more than
@@ -188,8 +204,13 @@ def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=
         places += [(family, set(specs[i:i + MAX_LINES])) for i in range(0, len(specs), MAX_LINES)]
     ncols = min(len(places), MAX_COLUMNS)
     rows_per_group = math.ceil(len(places) / ncols)
-    fig = Figure(figsize=(width * ncols + legend_width, height * rows_per_group * len(groups)), layout="constrained")
-    grid = fig.subplots(rows_per_group * len(groups), ncols, squeeze=False)
+    fig_width, fig_height = width * ncols + legend_width, height * rows_per_group * len(groups)
+    fig = Figure(figsize=(fig_width, fig_height))
+    # Fixed margins, not constrained layout: every panel has the same ticks,
+    # labels and title, and measuring them took most of the report's time.
+    rows = rows_per_group * len(groups)
+    grid = fig.subplots(rows, ncols, squeeze=False, gridspec_kw=panel_margins(fig_width, fig_height, ncols, rows, width,
+                                                                             height, legend_width))
     cells = []
     for g, (key, bs) in enumerate(groups.items()):
         block = grid[g * rows_per_group:(g + 1) * rows_per_group].ravel()
