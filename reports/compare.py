@@ -84,19 +84,19 @@ def judge(name, metric, base, new, t: Thresholds, base_medians=None) -> Verdict 
         return None  # no spread to judge against yet
     medians = base_medians or [statistics.median(base)]
     base_median, new_median = statistics.median(medians), statistics.median(new)
-    p = float(mannwhitneyu(base, new, alternative="two-sided").pvalue) if len(base) and len(new) else math.nan
-    if len(set(base) | set(new)) == 1:
-        p = 1.0  # identical samples: scipy gives nan, there is no difference
+    deterministic = metric in DETERMINISTIC  # repetitions repeat one count: nothing to test, only the size
+    p = math.nan
+    if not deterministic and len(base) and len(new):
+        p = float(mannwhitneyu(base, new, alternative="two-sided").pvalue)
+        if len(set(base) | set(new)) == 1:
+            p = 1.0  # identical samples: scipy gives nan, there is no difference
     change = new_median / base_median - 1.0 if base_median > 0 else 0.0
     low, high = min(medians), max(medians)
     if len(medians) >= 2:
         n, mean = len(medians), statistics.mean(medians)
         half_width = student_t.ppf(t.prediction, n - 1) * statistics.stdev(medians) * math.sqrt(1 + 1 / n)
         low, high = min(low, mean - half_width), max(high, mean + half_width)
-    significant, threshold = p < t.alpha, t.speed
-    if metric in DETERMINISTIC:
-        # Repetitions repeat one count: nothing to test, only the size.
-        significant, threshold, p = True, t.instructions, math.nan
+    significant, threshold = (True, t.instructions) if deterministic else (p < t.alpha, t.speed)
     verdict = ("regression" if significant and change > threshold and new_median > high else
                "improvement" if significant and change < -threshold and new_median < low else "same")
     return Verdict(name, metric, base_median, new_median, len(base), len(new), p, change, verdict)

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from .compare import (Thresholds, counter_changes, counter_table, has_regression, judge_benchmark, load_note,
                       markdown_table, power_note, summary)
-from .model import (AUTO, WRONG_ANSWERS, Catalogue, Results, compiled_commit, finite_number, load_results, parse_name,
+from .model import (AUTO, DETERMINISTIC, WRONG_ANSWERS, Catalogue, Results, compiled_commit, finite_number, load_results, parse_name,
                     write_atomically)
 from .page import COUNT, TEXT, e, page, save_figure, sortable_table
 from .plots.panels import figure_legend, group_by, panels
@@ -268,10 +268,12 @@ REMEASURABLE = ("build_seconds",)
 def write_suspects(c: Check, path):
     """What scripts/nightly re-measures before it reports: the benchmarks with
     a speed or build-time regression, and whether a regression a re-run
-    cannot refute (wrong answers, memory) was found as well."""
-    remeasure = sorted({v.name for v in c.flagged if v.verdict == "regression"}
+    cannot refute (wrong answers, memory, an instruction count) was found as well."""
+    # An instruction count repeats exactly: a re-run (slow, under valgrind) could not refute it.
+    remeasure = sorted({v.name for v in c.flagged if v.verdict == "regression" and v.metric not in DETERMINISTIC}
                        | {x.name for x in c.changes if x.verdict == "regression" and x.counter in REMEASURABLE})
-    exact = any(x.verdict == "regression" and x.counter not in REMEASURABLE for x in c.changes)
+    exact = (any(x.verdict == "regression" and x.counter not in REMEASURABLE for x in c.changes)
+             or any(v.verdict == "regression" and v.metric in DETERMINISTIC for v in c.flagged))
     # `raybench bench --filter` takes an ECMAScript regular expression.
     escape = lambda name: re.sub(r"([.^$|?*+()\[\]{}\\])", r"\\\1", name)
     data = {"remeasure": remeasure, "filter": f"^({'|'.join(map(escape, remeasure))})$" if remeasure else "",
