@@ -18,6 +18,7 @@
 #include <sstream>
 #include <iostream>
 #include <map>
+#include <random>
 #include <set>
 #include <tuple>
 #include <unistd.h>
@@ -26,13 +27,16 @@
 
 #include "datasets_gen/atomic_file.h"
 #include "datasets_gen/generators/generator.h"
+#include "datasets_gen/memory_budget.h"
 #include "datasets_gen/mesh_io.h"
 #include "datasets_gen/rays/ray_kinds.h"
 #include "datasets_gen/scene_cache.h"
 #include "datasets_gen/simplify.h"
 #include "harness/accuracy.h"
 #include "harness/bench/counters.h"
+#include "harness/bench/gathered_runs.h"
 #include "harness/bench/instructions.h"
+#include "harness/bench/interleave.h"
 #include "harness/bench/json_text.h"
 #include "harness/bench/median.h"
 #include "harness/bench/machine_load.h"
@@ -109,20 +113,29 @@ std::string clock_text(double seconds) {
     return buf;
 }
 
-/// Runs the cases one after another, keeping only the current case's
-/// structure (and the current scene) in memory.
+/// Runs the cases' repetitions in their interleaved order (interleave.h),
+/// keeping the current scene in memory and, while they fit, its structures.
 class BenchRunner {
 public:
     BenchRunner(const Sweep& sweep, std::vector<BenchCase> cases, SceneCache& cache)
-        : sweep_(sweep), cases_(std::move(cases)), cache_(cache), start_(std::chrono::steady_clock::now()) {}
+        : sweep_(sweep), cases_(std::move(cases)), cache_(cache), start_(std::chrono::steady_clock::now()),
+          measured_(cases_.size()) {}
 
-    void register_all() {
+    /// One Google Benchmark entry per repetition, in the order `seed` draws.
+    void register_all(std::uint64_t seed) {
+        std::vector<std::size_t> scene_group(cases_.size());
         for (std::size_t i = 0; i < cases_.size(); ++i)
+            scene_group[i] = i > 0 && scene_key(cases_[i]) == scene_key(cases_[i - 1]) ? scene_group[i - 1] : i;
+        slots_ = interleaved_order(scene_group, sweep_.repetitions, seed);
+        for (std::size_t slot = 0; slot < slots_.size(); ++slot) {
+            const std::size_t i = slots_[slot];
             // Repetitions and min_time go in as global flags (see run_bench):
             // set per benchmark, Google Benchmark would append them to the
             // names, which must stay `scene/tris/rays/spec/query/threads`.
-            benchmark::RegisterBenchmark(cases_[i].name().c_str(), [this, i](benchmark::State& st) { run(i, st); })
+            benchmark::RegisterBenchmark(cases_[i].name().c_str(),
+                                         [this, slot, i](benchmark::State& st) { run(slot, i, st); })
                 ->Unit(benchmark::kMillisecond);
+        }
     }
 
     /// Prepares every scene of the run once, one at a time, before anything
@@ -132,7 +145,7 @@ public:
     void check_scenes() {
         std::set<std::tuple<const SceneSpec*, std::size_t, double>> seen;
         for (const BenchCase& c : cases_) {
-            if (!seen.insert({c.scene, c.tris, c.simplify}).second) continue;
+            if (!seen.insert(scene_key(c)).second) continue;
             try {
                 prepare(cache_, *c.scene, c.tris, c.simplify);
             } catch (const std::exception& e) {
@@ -170,14 +183,23 @@ public:
     /// What `count_instructions` counted, by benchmark.
     void set_instructions(std::map<std::size_t, InstructionCounts> counts) { instructions_ = std::move(counts); }
 
+    /// The benchmarks' names, in the sweep's order.
+    std::vector<std::string> names() const {
+        std::vector<std::string> out;
+        for (const BenchCase& c : cases_) out.push_back(c.name());
+        return out;
+    }
+
     /// The benchmarks that failed, each with its reason, in run order.
     const std::vector<std::pair<std::string, std::string>>& failures() const { return failures_; }
 
 private:
-    /// Everything about the current case that is measured once.
-    struct CaseState {
-        std::unique_ptr<Accelerator> accel;
-        const Accelerator* baseline = nullptr;  ///< traced beside it; null without one, or for the baseline itself
+    using SceneKey = std::tuple<const SceneSpec*, std::size_t, double>;
+    static SceneKey scene_key(const BenchCase& c) { return {c.scene, c.tris, c.simplify}; }
+
+    /// What is measured once per benchmark, before its first repetition.
+    struct Measured {
+        bool done = false;
         double build_seconds = 0;
         TraversalCounts counts;
         bool counted = false;
@@ -195,53 +217,91 @@ private:
     }
 
     PreparedScene& scene_for(const BenchCase& c) {
-        const auto key = std::make_tuple(c.scene, c.tris, c.simplify);
-        if (scene_key_ != key) {
+        if (scene_key_ != scene_key(c)) {
+            built_.clear();  // the structures may point into the old scene's mesh
             scene_.reset();  // free the old scene before making the new one
             scene_ = std::make_unique<PreparedScene>(prepare(cache_, *c.scene, c.tris, c.simplify));
-            scene_key_ = key;
+            scene_key_ = scene_key(c);
         }
         return *scene_;
     }
 
-    void start_case(std::size_t i) {
+    /// Benchmark i's structure: kept from an earlier repetition, or built
+    /// again where it had to make room for others.
+    const Accelerator& structure(std::size_t i) {
+        const auto kept = std::find_if(built_.begin(), built_.end(), [i](const auto& b) { return b.first == i; });
+        if (kept != built_.end()) {
+            std::rotate(kept, kept + 1, built_.end());  // the most recently used last
+            return *built_.back().second;
+        }
         const BenchCase& c = cases_[i];
-        progress(i);
-        current_ = i;
-        state_ = CaseState{};
+        return keep(i, make_accelerator(c.accel, scene_for(c).mesh, BuildOptions{c.threads}));
+    }
+
+    /// Keeps a structure beside the scene's others, first freeing the least
+    /// recently used ones it does not fit beside.
+    const Accelerator& keep(std::size_t i, std::unique_ptr<Accelerator> accel) {
+        const auto bytes = [](const Accelerator& a) { return a.stats().structure_bytes + a.stats().geometry_bytes; };
+        std::size_t total = bytes(*accel);
+        for (const auto& b : built_) total += bytes(*b.second);
+        while (!built_.empty() && total > structure_budget_) {
+            total -= bytes(*built_.front().second);
+            built_.erase(built_.begin());
+        }
+        return *built_.emplace_back(i, std::move(accel)).second;
+    }
+
+    void measure(std::size_t i) {
+        const BenchCase& c = cases_[i];
+        Measured& m = measured_[i];
+        m.done = true;
         try {
             PreparedScene& s = scene_for(c);
             std::vector<double> builds;
+            std::unique_ptr<Accelerator> accel;
             for (int r = 0; r < sweep_.build_repetitions; ++r) {
-                state_.accel.reset();
-                state_.accel = make_accelerator(c.accel, s.mesh, BuildOptions{c.threads});
-                builds.push_back(state_.accel->stats().build_seconds);
+                accel.reset();
+                accel = make_accelerator(c.accel, s.mesh, BuildOptions{c.threads});
+                builds.push_back(accel->stats().build_seconds);
             }
-            state_.build_seconds = median(builds);
+            m.build_seconds = median(builds);
             if (!sweep_.baseline.empty() && !s.baseline) s.baseline = make_accelerator(sweep_.baseline, s.mesh);
-            if (s.baseline && s.baseline->spec() != state_.accel->spec()) state_.baseline = s.baseline.get();
-            state_.counted = state_.accel->count(s.rays, c.query, state_.counts);
+            m.counted = accel->count(s.rays, c.query, m.counts);
             Tracer tracer(c.threads);
-            const TraceResult r = tracer.trace(*state_.accel, s.rays, c.query);
-            state_.accuracy = c.query == Query::any ? compare_any(s.reference_occluded, r.occluded)
-                              : c.simplify == 1.0 ? compare_closest(s.reference_hits, r.hits)
-                                                  : compare_simplified(s.reference_hits, r.hits, s.rays, s.diagonal);
+            const TraceResult r = tracer.trace(*accel, s.rays, c.query);
+            m.accuracy = c.query == Query::any ? compare_any(s.reference_occluded, r.occluded)
+                         : c.simplify == 1.0 ? compare_closest(s.reference_hits, r.hits)
+                                             : compare_simplified(s.reference_hits, r.hits, s.rays, s.diagonal);
+            keep(i, std::move(accel));
         } catch (const std::exception& e) {
-            state_.error = e.what();
+            m.error = e.what();
             failures_.emplace_back(c.name(), e.what());
         }
     }
 
-    void run(std::size_t i, benchmark::State& st) {
-        if (current_ != i) start_case(i);
-        if (!state_.error.empty()) {
-            st.SkipWithError(state_.error.c_str());
+    void run(std::size_t slot, std::size_t i, benchmark::State& st) {
+        if (slot_ != slot) progress(slot);
+        slot_ = slot;
+        if (!measured_[i].done) measure(i);
+        const Measured& m = measured_[i];
+        const Accelerator* accel = nullptr;
+        if (m.error.empty()) {
+            try {
+                accel = &structure(i);
+            } catch (const std::exception& e) {
+                measured_[i].error = e.what();
+                failures_.emplace_back(cases_[i].name(), e.what());
+            }
+        }
+        if (!accel) {
+            st.SkipWithError(m.error.c_str());
             for (auto _ : st) {
             }
             return;
         }
         const BenchCase& c = cases_[i];
         const PreparedScene& s = *scene_;
+        const Accelerator* baseline = s.baseline && s.baseline->spec() != accel->spec() ? s.baseline.get() : nullptr;
         Tracer tracer(c.threads);
         TraceResult result, baseline_result;
         double wall = 0, cpu = 0, baseline_wall = 0;
@@ -250,7 +310,7 @@ private:
         // even ones (ABBA), so that neither always finds the warmer cache.
         const auto trace_baseline = [&] {
             st.PauseTiming();
-            tracer.trace(*state_.baseline, s.rays, c.query, baseline_result);
+            tracer.trace(*baseline, s.rays, c.query, baseline_result);
             baseline_wall += baseline_result.seconds;
             st.ResumeTiming();
         };
@@ -258,16 +318,16 @@ private:
         std::size_t pass = 0;
         for (auto _ : st) {
             const bool baseline_first = pass++ % 2 == 1;
-            if (state_.baseline && baseline_first) trace_baseline();
-            tracer.trace(*state_.accel, s.rays, c.query, result);
-            if (state_.baseline && !baseline_first) trace_baseline();
+            if (baseline && baseline_first) trace_baseline();
+            tracer.trace(*accel, s.rays, c.query, result);
+            if (baseline && !baseline_first) trace_baseline();
             wall += result.seconds;
             cpu += result.cpu_seconds;
             benchmark::DoNotOptimize(result.hits.data());
             benchmark::DoNotOptimize(result.occluded.data());
         }
         const double steal = CpuTimes::now().steal_fraction_since(machine_start);
-        const BuildStats& b = state_.accel->stats();
+        const BuildStats& b = accel->stats();
         const double tris = double(s.mesh.size());
         // From the wall time of the traces themselves: Google Benchmark's
         // rate counters divide by the main thread's CPU time, which is wrong
@@ -275,29 +335,29 @@ private:
         set_counter(st, counter::rays_per_second,
                     wall > 0 ? double(s.rays.size()) * double(st.iterations()) / wall : 0.0);
         set_counter(st, counter::trace_cpu_seconds, st.iterations() > 0 ? cpu / double(st.iterations()) : 0.0);
-        if (state_.baseline) set_counter(st, counter::baseline_ratio, wall > 0 ? baseline_wall / wall : 0.0);
+        if (baseline) set_counter(st, counter::baseline_ratio, wall > 0 ? baseline_wall / wall : 0.0);
         else if (s.baseline) set_counter(st, counter::baseline_ratio, 1.0);  // the baseline itself
         set_counter(st, counter::load_average, load_average());
         set_counter(st, counter::steal_fraction, steal);
         set_counter(st, counter::rays, double(s.rays.size()));
         set_counter(st, counter::triangles, tris);
         set_counter(st, counter::threads, c.threads);
-        set_counter(st, counter::build_seconds, state_.build_seconds);
+        set_counter(st, counter::build_seconds, m.build_seconds);
         set_counter(st, counter::memory_bytes, double(b.structure_bytes + b.geometry_bytes));
         set_counter(st, counter::structure_bytes, double(b.structure_bytes));
         set_counter(st, counter::geometry_bytes, double(b.geometry_bytes));
         set_counter(st, counter::bytes_per_triangle,
                     tris > 0 ? double(b.structure_bytes + b.geometry_bytes) / tris : 0.0);
-        if (state_.counted) {
-            set_counter(st, counter::nodes_per_ray, state_.counts.nodes_per_ray());
-            set_counter(st, counter::tris_per_ray, state_.counts.triangles_per_ray());
+        if (m.counted) {
+            set_counter(st, counter::nodes_per_ray, m.counts.nodes_per_ray());
+            set_counter(st, counter::tris_per_ray, m.counts.triangles_per_ray());
         }
         if (b.sah_cost >= 0) set_counter(st, counter::sah_cost, b.sah_cost);
         if (const auto it = instructions_.find(counted_as(i)); it != instructions_.end()) {
             set_counter(st, counter::trace_instructions_per_ray, double(it->second.trace) / double(s.rays.size()));
             set_counter(st, counter::build_instructions_per_triangle, tris > 0 ? double(it->second.build) / tris : 0.0);
         }
-        const AccuracyMetrics& a = state_.accuracy;
+        const AccuracyMetrics& a = m.accuracy;
         set_counter(st, counter::misses, double(a.misses));
         set_counter(st, counter::false_hits, double(a.false_hits));
         set_counter(st, counter::wrong_prim, double(a.wrong_prim));
@@ -308,15 +368,15 @@ private:
             set_counter(st, counter::max_hit_distance, a.max_hit_distance);
             set_counter(st, counter::p99_hit_distance, a.p99_hit_distance);
         }
-        st.SetLabel(state_.accel->spec());
+        st.SetLabel(accel->spec());
     }
 
-    void progress(std::size_t i) {
+    void progress(std::size_t slot) {
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         std::string eta = "?";
-        if (i > 0) eta = clock_text(elapsed / double(i) * double(cases_.size() - i));
-        std::cerr << (isatty(STDERR_FILENO) ? "\r\033[K" : "") << "[" << i + 1 << "/" << cases_.size() << " "
-                  << clock_text(elapsed) << " elapsed, ~" << eta << " left] " << cases_[i].name()
+        if (slot > 0) eta = clock_text(elapsed / double(slot) * double(slots_.size() - slot));
+        std::cerr << (isatty(STDERR_FILENO) ? "\r\033[K" : "") << "[" << slot + 1 << "/" << slots_.size() << " "
+                  << clock_text(elapsed) << " elapsed, ~" << eta << " left] " << cases_[slots_[slot]].name()
                   << (isatty(STDERR_FILENO) ? "" : "\n") << std::flush;
     }
 
@@ -324,19 +384,30 @@ private:
     std::vector<BenchCase> cases_;
     SceneCache& cache_;
     std::chrono::steady_clock::time_point start_;
-    std::size_t current_ = std::size_t(-1);
-    CaseState state_;
+    std::vector<Measured> measured_;
+    std::vector<std::size_t> slots_;
+    std::size_t slot_ = std::size_t(-1);
     std::unique_ptr<PreparedScene> scene_;
-    std::tuple<const SceneSpec*, std::size_t, double> scene_key_{nullptr, 0, 0.0};
+    SceneKey scene_key_{nullptr, 0, 0.0};
+    /// The current scene's structures, the least recently used first. They
+    /// may take a quarter of the memory free when the run starts: beyond
+    /// that, a structure is built again for its next repetition.
+    std::vector<std::pair<std::size_t, std::unique_ptr<Accelerator>>> built_;
+    std::size_t structure_budget_ = available_memory().value_or(std::size_t(8) << 30) / 4;
     std::vector<std::pair<std::string, std::string>> failures_;
     std::map<std::size_t, InstructionCounts> instructions_;
 };
 
 /// Google Benchmark's console table on stdout, and its JSON kept in memory
 /// until the run is over, so that an interrupted run leaves no file behind.
+/// Each benchmark's repetitions, measured apart, are gathered into one
+/// benchmark (gathered_runs.h): on the console when its last has run, in the
+/// JSON in the sweep's order.
 class ConsoleAndJson final : public benchmark::BenchmarkReporter {
 public:
-    ConsoleAndJson() {
+    ConsoleAndJson(const std::vector<std::string>& names, int repetitions)
+        : runs_(names.size()), repetitions_(std::size_t(repetitions)) {
+        for (std::size_t i = 0; i < names.size(); ++i) index_[names[i]] = i;
         // Google Benchmark prints its context block (CPU, caches, load,
         // warnings about its own build) on the error stream: with the table
         // on stdout it is read with the numbers, and stderr keeps only
@@ -350,10 +421,17 @@ public:
         return console_->ReportContext(context);
     }
     void ReportRuns(const std::vector<Run>& runs) override {
-        json_.ReportRuns(runs);
-        if (const std::vector<Run> rows = console_rows(runs); !rows.empty()) console_->ReportRuns(rows);
+        for (const Run& run : runs) {
+            const std::size_t i = index_.at(run.benchmark_name());
+            runs_[i].push_back(run);
+            if (runs_[i].size() < repetitions_) continue;
+            runs_[i] = gathered_runs(std::move(runs_[i]), std::int64_t(i));
+            if (const std::vector<Run> rows = console_rows(runs_[i]); !rows.empty()) console_->ReportRuns(rows);
+        }
     }
     void Finalize() override {
+        for (const std::vector<Run>& runs : runs_)
+            if (!runs.empty()) json_.ReportRuns(runs);
         console_->Finalize();
         json_.Finalize();
     }
@@ -374,8 +452,8 @@ private:
             Run& row = rows.emplace_back(run);
             const bool spread = run.run_type == Run::RT_Aggregate && run.aggregate_name == "cv";
             std::erase_if(row.counters, [spread](const auto& counter) {
-                // A spread of identical values comes out of the mean's rounding as 1e-16, not 0.
-                return !std::isfinite(counter.second.value) || (spread && std::abs(counter.second.value) < 1e-9);
+                // Google Benchmark's stddev, from the mean of the squares, leaves up to 1e-8 of a constant.
+                return !std::isfinite(counter.second.value) || (spread && std::abs(counter.second.value) < 1e-6);
             });
         }
         return rows;
@@ -384,6 +462,9 @@ private:
     benchmark::BenchmarkReporter* console_ = benchmark::CreateDefaultDisplayReporter();  // a static of the library
     benchmark::JSONReporter json_;
     std::ostringstream json_text_;
+    std::map<std::string, std::size_t> index_;  ///< benchmark name -> its place in the sweep
+    std::vector<std::vector<Run>> runs_;         ///< by benchmark: its repetitions so far, then gathered
+    std::size_t repetitions_;
 };
 
 nlohmann::ordered_json optional_json(const std::optional<bool>& v) {
@@ -448,7 +529,8 @@ int run_bench(const BenchOptions& o) {
     // The results are written only when the run is over: first make sure
     // they can be (the folder exists and takes a file), not after an hour.
     if (!o.out.empty()) AtomicFile probe(o.out);
-    std::vector<std::string> args = {"raybench", "--benchmark_repetitions=" + std::to_string(sweep.repetitions),
+    // Each repetition is registered as a benchmark of its own (register_all).
+    std::vector<std::string> args = {"raybench", "--benchmark_repetitions=1",
                                      "--benchmark_min_time=" + std::to_string(sweep.min_time)};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
@@ -476,8 +558,10 @@ int run_bench(const BenchOptions& o) {
         benchmark::AddCustomContext("raybench_instructions", counted.valgrind + " callgrind, Ir, one thread");
         runner.set_instructions(std::move(counted.counts));
     }
-    runner.register_all();
-    ConsoleAndJson reporter;
+    const std::uint64_t seed = o.order_seed ? *o.order_seed : std::random_device{}();
+    benchmark::AddCustomContext("raybench_order_seed", std::to_string(seed));
+    runner.register_all(seed);
+    ConsoleAndJson reporter(runner.names(), sweep.repetitions);
     benchmark::RunSpecifiedBenchmarks(&reporter);
     benchmark::Shutdown();
     std::cerr << (isatty(STDERR_FILENO) ? "\r\033[K" : "") << "done\n";

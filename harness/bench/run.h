@@ -1,5 +1,6 @@
 #pragma once
 // `raybench bench`: a sweep run on Google Benchmark.
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -16,6 +17,7 @@ struct BenchOptions {
     std::string cache_dir;      ///< empty = SceneCache::default_dir()
     bool only_needed = false;   ///< skip what cannot meet a scene's `needs`
     bool instructions = false;  ///< also count each build's and trace's instructions under callgrind
+    std::optional<std::uint64_t> order_seed;  ///< the repetitions' order (interleave.h); none = a random one
 };
 
 /// Returns the process exit code.

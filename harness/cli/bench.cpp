@@ -1,5 +1,6 @@
 // `raybench bench --config SWEEP.toml [--out RESULTS.json] [--filter REGEX]
-//                 [--threads T] [--shard i/N] [--cache DIR] [--only-needed] [--instructions]`
+//                 [--threads T] [--shard i/N] [--cache DIR] [--only-needed] [--instructions]
+//                 [--order-seed N]`
 #include <memory>
 
 #include "harness/bench/run.h"
@@ -23,6 +24,8 @@ void add_bench(CLI::App& app) {
     cmd->add_flag("--instructions", o->instructions,
                   "also count each benchmark's build and trace instructions under valgrind's callgrind "
                   "(deterministic; slow: use a small sweep)");
+    cmd->add_option("--order-seed", o->order_seed,
+                    "the order of the interleaved repetitions (a run's context records its raybench_order_seed)");
     cmd->callback([o, shard, threads] {
         o->shard = Shard::parse(*shard);
         if (*threads > 0) o->threads = *threads;

@@ -8,6 +8,7 @@ import re
 import resource
 import shutil
 import signal
+import statistics
 import subprocess
 import sys
 import time
@@ -250,15 +251,49 @@ def test_progress_goes_to_stderr_only(cli, tmp_path):
     sweep = tmp_path / "s.toml"
     sweep.write_text(SWEEP)
     r = cli("bench", "--config", sweep, "--filter", "bvh", "--cache", tmp_path / "cache")
-    assert "[1/2 " in r.stderr and "[2/2 " in r.stderr
+    assert "[1/4 " in r.stderr and "[4/4 " in r.stderr  # two benchmarks, two repetitions each
     assert "elapsed" not in r.stdout and "ball/400/random/bvh" in r.stdout
-    # The console shows each benchmark's median and spread, not its repetitions.
+    # The console shows each benchmark's median and spread, not its
+    # repetitions, when its last repetition has run.
     rows = [line.split()[0] for line in r.stdout.splitlines() if line.startswith("ball/")]
-    assert rows == [f"ball/400/random/bvh:split=sah-binned/{q}/1_{a}" for q in ("closest", "any") for a in ("median", "cv")]
+    names = [f"ball/400/random/bvh:split=sah-binned/{q}/1" for q in ("closest", "any")]
+    assert sorted(zip(rows[::2], rows[1::2])) == sorted((f"{n}_median", f"{n}_cv") for n in names)
     assert "nan" not in r.stdout
     # Google Benchmark's context is stated beside its table; stderr has only
     # raybench's own progress lines.
     assert "Run on (" in r.stdout and all(line.startswith(("[", "done")) for line in r.stderr.splitlines()), r.stderr
+
+
+def progress_order(stderr):
+    return [line.split("] ", 1)[1] for line in stderr.splitlines() if line.startswith("[")]
+
+
+def test_repetitions_are_interleaved_in_an_order_the_results_record(cli, tmp_path, results):
+    # The repetitions' statistics are the ones Google Benchmark computes, over
+    # repetitions that ran apart: recomputed here from the iteration entries.
+    iterations = {}
+    for b in results["benchmarks"]:
+        if b["run_type"] == "iteration":
+            iterations.setdefault(b["run_name"], []).append(b)
+    for b in results["benchmarks"]:
+        reps = iterations[b["run_name"]]
+        assert [r["repetition_index"] for r in reps] == list(range(len(reps))) == list(range(b["repetitions"]))
+        if b["run_type"] == "aggregate":
+            times = [r["real_time"] for r in reps]
+            expected = {"mean": statistics.mean(times), "median": statistics.median(times),
+                        "stddev": statistics.stdev(times), "cv": statistics.stdev(times) / statistics.mean(times)}
+            assert b["real_time"] == pytest.approx(expected[b["aggregate_name"]], rel=1e-6), b["name"]
+    # A run without a seed records the one it drew; given it, a run repeats the order.
+    sweep = tmp_path / "s.toml"
+    sweep.write_text(SWEEP.replace("repetitions = 2", "repetitions = 3"))
+    first = cli("bench", "--config", sweep, "--filter", "brute", "--out", tmp_path / "a.json",
+                "--cache", tmp_path / "cache")
+    seed = json.loads((tmp_path / "a.json").read_text())["context"]["raybench_order_seed"]
+    again = cli("bench", "--config", sweep, "--filter", "brute", "--order-seed", seed, "--cache", tmp_path / "cache")
+    order = progress_order(first.stderr)
+    assert order == progress_order(again.stderr)
+    assert sorted(order) == sorted(3 * [f"ball/400/random/brute:kernel={k}/{q}/1" for k in ("mt", "wt")
+                                        for q in ("closest", "any")])
 
 
 def test_simplified_meshes_are_scored_against_the_full_mesh(cli, tmp_path):

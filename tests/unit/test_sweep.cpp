@@ -1,10 +1,13 @@
-// Sweep files: expansion, names, shards, and every class of bad file.
+// Sweep files: expansion, names, shards, every class of bad file, and the
+// interleaved order of the repetitions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
 
+#include "harness/bench/interleave.h"
 #include "harness/bench/run.h"
 #include "harness/bench/sweep.h"
 
@@ -243,3 +246,31 @@ TEST(ShippedSweeps, AllLoad) {
 #endif
 
 }  // namespace
+
+TEST(InterleavedOrder, EachCaseRepeatedWithinItsSceneInASeededOrder) {
+    // Cases 0-2 share a scene, 3 is alone, 4-5 share another.
+    const std::vector<std::size_t> group = {0, 0, 0, 3, 4, 4};
+    const int repetitions = 4;
+    std::set<std::vector<std::size_t>> orders;
+    bool interleaved = false;
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+        const std::vector<std::size_t> order = interleaved_order(group, repetitions, seed);
+        EXPECT_EQ(order, interleaved_order(group, repetitions, seed)) << "seed " << seed;
+        ASSERT_EQ(order.size(), group.size() * repetitions);
+        // Scenes one after another, in the sweep's order, each case of a
+        // scene `repetitions` times inside that scene's block.
+        for (std::size_t slot = 0; slot < order.size(); ++slot) {
+            const std::size_t scene_block = slot < 12 ? 0 : slot < 16 ? 3 : 4;
+            EXPECT_EQ(group[order[slot]], scene_block) << "seed " << seed << " slot " << slot;
+        }
+        for (std::size_t i = 0; i < group.size(); ++i)
+            EXPECT_EQ(std::count(order.begin(), order.end(), i), repetitions) << "case " << i;
+        // Interleaved: some case's repetitions are not all next to each other.
+        for (std::size_t slot = 1; slot + 1 < 12; ++slot)
+            interleaved |= order[slot] != order[slot - 1] && std::count(order.begin() + long(slot), order.begin() + 12,
+                                                                        order[slot - 1]) > 0;
+        orders.insert(order);
+    }
+    EXPECT_TRUE(interleaved);
+    EXPECT_GT(orders.size(), 15u) << "the seed barely changes the order";
+}
