@@ -219,6 +219,10 @@ def main(argv=None):
     except (ResultsError, HistoryError) as e:
         print(f"reports {args.command}: {e}", file=sys.stderr)
         return 2
+    except OSError as e:  # a file the command reads or writes, without a message of its own: one line all the same
+        print(f"reports {args.command}: {e.filename or ''}{': ' if e.filename else ''}{e.strerror or e}",
+              file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -143,6 +143,24 @@ def counter_changes(name, earlier: Sequence[Mapping], new: Mapping, t: Threshold
     return out
 
 
+# The counter a failed benchmark's verdict names: Google Benchmark's field.
+FAILED = "error_occurred"
+
+
+def failures(failed: Mapping[str, str], measured_before) -> list[CounterChange]:
+    """A benchmark that failed in the new run (model.Results.failed) is a
+    regression, not a benchmark gone missing: error_occurred from 0 (the
+    earlier side measured it) or nan (it has none) to 1."""
+    return [CounterChange(name, FAILED, 0.0 if name in measured_before else math.nan, 1.0, "regression")
+            for name in failed]
+
+
+def failure_list(failed: Mapping[str, str], path) -> str:
+    """The failed benchmarks of a run with their reasons, for the report text."""
+    return "\n".join([f"{len(failed)} benchmark(s) failed in {path}:",
+                      *(f"- {name}: {message}" for name, message in failed.items())])
+
+
 def markdown_table(verdicts, base_title="base", new_title="new") -> str:
     lines = [f"| benchmark | metric | {base_title} median | {new_title} median | change | p (MWU) | n | verdict |",
              "|---|---|---:|---:|---:|---:|---:|---|"]
@@ -221,7 +239,7 @@ def compare_files(base_path, new_path, thresholds=Thresholds(), metric=AUTO, for
     # A scene whose mesh file changed under the same name is another scene.
     other_mesh = {s for s, h in base.catalogue.mesh_files.items() if new.catalogue.mesh_files.get(s, h) != h}
     common = [b for b in base.benchmarks if b.name in new_by_name and b.base_scene not in other_mesh]
-    if not common:
+    if not common and not new.failed:
         raise Refused(f"{base_path} and {new_path} have no benchmark in common"
                       + (f" (scene(s) {', '.join(sorted(other_mesh))}: another mesh file)" if other_mesh else ""))
     verdicts, changes, unjudged = [], [], []
@@ -230,9 +248,12 @@ def compare_files(base_path, new_path, thresholds=Thresholds(), metric=AUTO, for
         v = judge_benchmark(b.name, [b.repetitions], n.repetitions, metric, thresholds, history=False)
         (verdicts.append(v) if v else unjudged.append(b.name))
         changes += counter_changes(b.name, [b.counters], n.counters, thresholds)
-    if not verdicts:
+    changes += failures(new.failed, {b.name for b in base.benchmarks})
+    if not verdicts and not new.failed:
         raise Refused(f"no benchmark common to {base_path} and {new_path} has the metric '{metric}' on both sides")
     out = [markdown_table(verdicts)]
+    if new.failed:
+        out.append("\n" + failure_list(new.failed, new_path))
     if changes:
         out.append("\n" + counter_table(changes))
     if mb != mn:
@@ -242,7 +263,8 @@ def compare_files(base_path, new_path, thresholds=Thresholds(), metric=AUTO, for
                    f"{base.catalogue.mesh_files[scene][:12]} vs {new.catalogue.mesh_files[scene][:12]}): its "
                    "benchmarks were not compared.")
     only = sum(b.base_scene not in other_mesh for b in base.benchmarks) + \
-        sum(b.base_scene not in other_mesh for b in new.benchmarks) - 2 * len(common)
+        sum(b.base_scene not in other_mesh for b in new.benchmarks) - 2 * len(common) - \
+        sum(b.name in new.failed for b in base.benchmarks)  # listed as failed above
     if only:
         out.append(f"\n{only} benchmark(s) are in only one of the files and were not compared.")
     if unjudged:

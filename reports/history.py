@@ -16,10 +16,10 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from .compare import (Thresholds, counter_changes, counter_table, has_regression, judge_benchmark, load_note,
-                      markdown_table, power_note, summary)
+from .compare import (Thresholds, counter_changes, counter_table, failure_list, failures, has_regression,
+                      judge_benchmark, load_note, markdown_table, power_note, summary)
 from .model import (AUTO, DETERMINISTIC, WRONG_ANSWERS, Catalogue, Results, compiled_commit, finite_number, load_results, parse_name,
-                    write_atomically)
+                    remove_quietly, write_atomically)
 from .page import COUNT, TEXT, e, page, save_figure, sortable_table
 from .plots.panels import figure_legend, group_by, panels
 from .style import Palette
@@ -124,7 +124,7 @@ def _add_to_new(db, results_path, results: Results, digest) -> int | None:
         return run_id
     finally:
         for created in (temp, temp.with_name(f"{temp.name}-journal")):
-            created.unlink(missing_ok=True)
+            remove_quietly(created)
 
 
 def _add_to(path, db, results_path, results: Results, digest) -> int:
@@ -232,6 +232,8 @@ def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO)
     NothingCompared when there are earlier runs and no benchmark of this one
     is among them."""
     results: Results = load_results(results_path)
+    if not Path(db).exists():  # a first night: no earlier run, and a check creates no database
+        return Check(results, [], [], failures(results.failed, ()), 0)
     machine = results.context.get("machine_fingerprint")
     digest = _sha256(results_path)
     with database_errors(db):
@@ -244,7 +246,7 @@ def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO)
             window_reps = [_repetitions(conn, r[0]) for r in earlier]
         finally:
             conn.close()
-    check = Check(results, earlier, [], [], 0)
+    check = Check(results, earlier, [], failures(results.failed, {n for run in window_reps for n in run}), 0)
     if not earlier:
         return check
     matched = 0
@@ -255,7 +257,7 @@ def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO)
         check.short += 0 < runs_with_it < thresholds.history_runs
         check.verdicts += [v] if v else []
         check.changes += c
-    if not matched:
+    if not matched and not results.failed:
         raise NothingCompared(f"{results_path}: none of its {len(results.benchmarks)} benchmarks is in the "
                               f"{len(earlier)} earlier run(s) on machine {machine} in {db} (a renamed sweep?)")
     return check
@@ -288,8 +290,10 @@ def check(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO, sus
     if suspects:
         write_suspects(c, suspects)
     machine = c.results.context.get("machine_fingerprint")
+    failed = [failure_list(c.results.failed, results_path)] if c.results.failed else []
     if not c.earlier:
-        return False, f"No earlier run on machine {machine} in {db}: nothing to compare with (a first run)."
+        first = f"No earlier run on machine {machine} in {db}: nothing to compare with (a first run)."
+        return c.regressed, "\n".join([first, *failed])
     out = [f"{results_path} against {len(c.earlier)} earlier run(s) on machine {machine} "
            f"({c.earlier[0][1]} .. {c.earlier[-1][1]}): {len(c.verdicts)} benchmarks compared on speed "
            f"(metric {metric}: {', '.join(sorted({v.metric for v in c.verdicts})) or 'none recorded'})."]
@@ -297,6 +301,7 @@ def check(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO, sus
         out.append(f"{c.short} benchmark(s) are in fewer than {thresholds.history_runs} earlier runs: their speed is "
                    "not judged until the history shows its own run-to-run spread (wrong answers, build time and "
                    "memory are).")
+    out += failed
     if c.flagged:
         out.append(markdown_table(c.flagged, base_title="earlier", new_title="this run"))
     if c.changes:

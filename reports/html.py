@@ -260,7 +260,10 @@ def write_csv(benchmarks, folder: Path):
                       b.family, b.query, b.threads, len(b.real_time_ms), repr(b.median_ms), repr(q1), repr(q3),
                       *("" if v is None else repr(v) for v in (time_cv(b), b.error_rate,
                                                                *map(b.counter, CSV_COUNTERS)))])
-    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ResultsError(f"{folder}: cannot make the CSV folder ({e.strerror})") from None
     write_atomically(folder / "benchmarks.csv", rows.getvalue())
 
 
@@ -268,8 +271,13 @@ def build_report(result_paths, out, history_db=None, stability=None, selection=S
     """The report of the benchmarks `selection` keeps (ResultsError when it
     keeps none); with csv_dir, their CSV there too."""
     out = Path(out).resolve()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
+    if history_db is not None and not Path(history_db).is_file():  # reading one never creates it
+        raise ResultsError(f"{history_db}: no such history database (python3 -m reports history add makes one)")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
+    except OSError as e:
+        raise ResultsError(f"{out}: cannot write the report there ({e.strerror})") from None
     try:
         results, benchmarks = load_all(result_paths)
         benchmarks = [b for b in benchmarks if selection.keeps(b)]
@@ -279,14 +287,15 @@ def build_report(result_paths, out, history_db=None, stability=None, selection=S
             write_csv(benchmarks, Path(csv_dir))
         described = Catalogue.merged(r.catalogue for r in results)
         palette = Palette.of(benchmarks, described.families)
-        if stability is not None:  # before the plots: a bad file fails fast
+        # Before the plots, which take the longest: a bad file fails fast.
+        if stability is not None:
             write_stability_page(stability, tmp)
+        verdicts = verdict_section(results, history_db)
         sections = plot_sections(benchmarks, palette, tmp)
         if history_db is not None:
             (tmp / "history.html").write_text(history_page(history_db, tmp, described), encoding="utf-8")
         (tmp / "index.html").write_text(index_page(results, benchmarks, sections, palette, history_db is not None,
-                                                   stability is not None, verdict_section(results, history_db),
-                                                   selection),
+                                                   stability is not None, verdicts, selection),
                                         encoding="utf-8")
         os.chmod(tmp, 0o755)  # mkdtemp makes it private
         replace_dir(tmp, out)

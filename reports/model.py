@@ -8,6 +8,7 @@ Every other module of the package imports what it needs from here."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -470,6 +471,9 @@ class Results:
     context: dict
     benchmarks: list[Benchmark]
     catalogue: Catalogue = field(default_factory=lambda: Catalogue(LEGACY_FAMILIES))
+    # The benchmarks that failed (error_occurred): name -> error_message. They
+    # have no measurement; compare and history check judge them as failures.
+    failed: dict[str, str] = field(default_factory=dict)
 
 
 def _fail(path, message):
@@ -525,11 +529,13 @@ def results_from(data: Mapping, path: str, warn=lambda m: print(m, file=sys.stde
     iterations: dict[str, list[dict]] = {}
     medians: dict[str, dict] = {}
     times: dict[str, list[float]] = {}
+    failed: dict[str, str] = {}
     for i, e in enumerate(data["benchmarks"]):
         run_name = entry_name(e)
         if e.get("error_occurred"):
-            if e.get("repetition_index", 0) == 0:
-                warn(f"{path}: '{run_name}' failed ({e.get('error_message', 'no message')}); skipped")
+            if run_name not in failed:
+                failed[run_name] = str(e.get("error_message") or "no message")
+                warn(f"{path}: '{run_name}' failed ({failed[run_name]}); skipped")
             continue
         kind = e.get("run_type", "iteration")
         if kind == "iteration":
@@ -551,7 +557,7 @@ def results_from(data: Mapping, path: str, warn=lambda m: print(m, file=sys.stde
         parsed = parse_name(name)
         accelerator = described.accelerator(parsed.spec, label, counters) if parsed else None
         benchmarks.append(Benchmark(name, label, tuple(samples), counters, path, per_rep, accelerator))
-    return Results(path, data["context"], benchmarks, described)
+    return Results(path, data["context"], benchmarks, described, failed)
 
 
 def check_disjoint(files: Iterable[tuple[str, Iterable[str]]]) -> None:
@@ -599,8 +605,16 @@ def write_atomically(path, text: str):
             f.write(text)
         os.replace(temp, path)
     except OSError as e:
-        temp.unlink(missing_ok=True)
+        remove_quietly(temp)
         raise ResultsError(f"{path}: cannot write ({e.strerror})") from None
     except BaseException:
-        temp.unlink(missing_ok=True)
+        remove_quietly(temp)
         raise
+
+
+def remove_quietly(path):
+    """Removes a temporary file that may not exist: in a read-only folder
+    even unlinking a missing file fails (EROFS), and that must not hide the
+    error that made the temporary file useless."""
+    with contextlib.suppress(OSError):
+        Path(path).unlink()

@@ -11,6 +11,7 @@ counts and the run-to-run spread of the benchmarks' medians."""
 from __future__ import annotations
 
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -18,7 +19,7 @@ import tempfile
 from pathlib import Path
 
 from .compare import Thresholds, judge_benchmark
-from .model import METRICS, load_results, metric_value
+from .model import METRICS, ResultsError, load_results, metric_value
 
 
 def _sweep(sphere_accels, edges_accel) -> str:
@@ -112,6 +113,8 @@ COUNTED = ("--instructions",)
 
 
 def run_trial(raybench, runs: int = 10, window: int = 10, thresholds=Thresholds(), progress=print) -> str:
+    if not (Path(raybench).is_file() and os.access(raybench, os.X_OK)):  # before the first run says it starts
+        raise ResultsError(f"{raybench}: no raybench program there (build it, or pass --raybench)")
     with tempfile.TemporaryDirectory(prefix="raybench-trial-") as tmp:
         folder, cache = Path(tmp), Path(tmp) / "cache"
         identical, costlier = [], []

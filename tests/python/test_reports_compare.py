@@ -86,3 +86,28 @@ def test_missing_file_and_nothing_in_common_exit_2(tmp_path, base):
     other = make_results(reps=3, specs=["cgal"], tris=[1000], threads=(1,), queries=("closest",))
     r = compare(a, write(tmp_path / "c.json", other))
     assert r.returncode == 2 and "no benchmark in common" in r.stderr
+
+
+def failed(data, name, message="scene 'x': no such file"):
+    """A copy in which benchmark `name` failed, as raybench bench writes a
+    failure: one entry per repetition with error_occurred and no counters."""
+    out = json.loads(json.dumps(data))
+    reps = [e for e in out["benchmarks"] if e["run_name"] == name and e["run_type"] == "iteration"]
+    out["benchmarks"] = [e for e in out["benchmarks"] if e["run_name"] != name] + [
+        {"name": name, "family_index": 0, "per_family_instance_index": 0, "run_name": name,
+         "run_type": "iteration", "repetitions": len(reps), "repetition_index": i, "threads": 1, "iterations": 0,
+         "real_time": 0, "cpu_time": 0, "time_unit": "ms", "error_occurred": True, "error_message": message}
+        for i in range(len(reps))]
+    return out
+
+
+def test_a_benchmark_that_failed_is_a_regression_not_a_missing_one(tmp_path, base):
+    target = "sphere/10000/random/kdtree:split=sah/closest/1"
+    r = compare(write(tmp_path / "a.json", base), write(tmp_path / "b.json", failed(base, target)))
+    assert r.returncode == 1, r.stdout
+    assert f"- {target}: scene 'x': no such file" in r.stdout
+    assert f"| {target} | error_occurred | 0 | 1 | **REGRESSION** |" in r.stdout
+    assert "in only one of the files" not in r.stdout
+    # Failed in the base only: the new run measured it again, nothing to report.
+    r = compare(write(tmp_path / "c.json", failed(base, target)), tmp_path / "a.json")
+    assert r.returncode == 0 and "error_occurred" not in r.stdout, r.stdout

@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 from test_reports import REPO, chromium, make_results, reports_cli, write
-from test_reports_compare import SMALL, slowed
+from test_reports_compare import SMALL, failed, slowed
 
 from reports import history as history_module
 from reports.html import build_report
@@ -320,3 +320,18 @@ def test_racing_adds_of_one_file_add_it_once(tmp_path, existing):
     assert refused == [(2, f"reports history: {f}: already in {db} as run {run}\n")] * (len(results) - 1)
     assert counts(db) == (run, 30 * run)
     assert sorted(tmp_path.iterdir()) == sorted({*files, db})  # no temporary file left
+
+
+def test_check_reports_a_benchmark_that_failed_and_creates_no_database(tmp_path):
+    db = tmp_path / "h.sqlite"
+    target = "sphere/1000/random/bvh:split=sah-binned/closest/1"
+    tonight = json.loads(Path(nightly(tmp_path, 2, 2)).read_text())
+    broken = write(tmp_path / "broken.json", failed(tonight, target, "decimation failed"))
+    # A first night: nothing to compare with, the failure is one all the same, and no database appears.
+    r = history("check", broken, "--db", db)
+    assert r.returncode == 1 and f"- {target}: decimation failed" in r.stdout and not db.exists(), r.stdout
+    history("add", nightly(tmp_path, 1, 1), "--db", db)
+    r = history("check", broken, "--db", db)
+    assert r.returncode == 1 and f"| {target} | error_occurred | 0 | 1 | **REGRESSION** |" in r.stdout, r.stdout
+    # Stored without it; the other benchmarks are all there.
+    assert history("add", broken, "--db", db).returncode == 0 and counts(db) == (2, 30 + 25)
