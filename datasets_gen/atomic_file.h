@@ -5,26 +5,35 @@
 // target. A writer that throws or is abandoned leaves the target as it was,
 // and so does one stopped by SIGINT, SIGTERM, SIGHUP or SIGQUIT: the
 // temporary files alive then are removed before the signal takes its usual
-// effect. (SIGKILL cannot be caught: it can leave a `.tmp` file beside the
-// target, never a half-written target.)
+// effect. SIGKILL cannot be caught: it can leave a temporary file beside the
+// target, never a half-written target. A temporary file is named
+// `<target>.tmp.<host>.<pid>.<random>`, so the next writer into its folder
+// on the same host removes it once process <pid> is gone.
 //
 // A target that exists and is not a regular file (/dev/null, a FIFO, a
 // terminal) is written in place: renaming over it would replace the device
 // with a plain file, and a stream has no half-written state to protect.
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <optional>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace raybench {
 
@@ -55,17 +64,78 @@ inline void install_temporary_cleanup() {
     (void)installed;
 }
 
+/// This host's name as a temporary file carries it: letters, digits, `-`
+/// and `_` only (no `.`, which separates the name's fields), at most 32.
+inline const std::string& host_tag() {
+    static const std::string tag = [] {
+        char name[256] = {};
+        std::string t = ::gethostname(name, sizeof name - 1) == 0 && *name ? name : "localhost";
+        t.resize(std::min<std::size_t>(t.size(), 32));
+        for (char& c : t)
+            if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '_';
+        return t;
+    }();
+    return tag;
+}
+
+/// `<target>.tmp.<host>.<pid>.<random>`.
+inline std::string temporary_name(const std::string& target) {
+    return target + ".tmp." + host_tag() + "." + std::to_string(::getpid()) + "." +
+           std::to_string(std::random_device{}());
+}
+
+/// The pid of the process that writes (or wrote) the temporary file `name`
+/// on this host; nothing for any other file name, or another host's.
+inline std::optional<long> temporary_owner(std::string_view name) {
+    long fields[2] = {};  // random, pid: read from the end
+    for (long& field : fields) {
+        const std::size_t dot = name.rfind('.');
+        if (dot == std::string_view::npos || dot + 1 == name.size() || name.size() - dot > 20) return std::nullopt;
+        field = 0;
+        for (const char c : name.substr(dot + 1)) {
+            if (!std::isdigit(static_cast<unsigned char>(c))) return std::nullopt;
+            field = field * 10 + (c - '0');
+        }
+        name.remove_suffix(name.size() - dot);
+    }
+    const std::string suffix = ".tmp." + host_tag();
+    if (name.size() <= suffix.size() || name.substr(name.size() - suffix.size()) != suffix) return std::nullopt;
+    return fields[1];
+}
+
+/// Removes the temporary files that processes killed on this host (SIGKILL,
+/// a crash, a power cut) left in `folder`; once per folder and process.
+/// A pid alive again in another process keeps its file: it is ignored.
+inline void remove_stale_temporaries(const std::filesystem::path& folder) {
+    static std::mutex mutex;
+    static std::set<std::string> swept;
+    {
+        const std::lock_guard lock(mutex);
+        if (!swept.insert(folder.string()).second) return;
+    }
+    std::error_code ec;
+    const std::filesystem::path where = folder.empty() ? std::filesystem::path(".") : folder;
+    for (std::filesystem::directory_iterator it(where, ec), end; !ec && it != end; it.increment(ec)) {
+        const auto pid = temporary_owner(it->path().filename().string());
+        if (pid && ::kill(pid_t(*pid), 0) != 0 && errno == ESRCH) {
+            std::error_code ignored;  // another writer may have removed it first
+            std::filesystem::remove(it->path(), ignored);
+        }
+    }
+}
+
 }  // namespace detail
 
 class AtomicFile {
 public:
     explicit AtomicFile(const std::string& target, std::ios::openmode mode = std::ios::out)
         : target_(target), in_place_(is_special(target)),
-          temp_(in_place_ ? target
-                          : target + ".tmp" + std::to_string(::getpid()) + "." +
-                                std::to_string(std::random_device{}())) {
+          temp_(in_place_ ? target : detail::temporary_name(target)) {
         if (std::filesystem::is_directory(target)) throw std::runtime_error(target + ": is a folder, not a file");
-        if (!in_place_) register_temporary();
+        if (!in_place_) {
+            detail::remove_stale_temporaries(std::filesystem::path(target).parent_path());
+            register_temporary();
+        }
         out_.open(temp_, mode | std::ios::out | std::ios::trunc);
         if (!out_) {
             const int error = errno;

@@ -7,6 +7,7 @@ add_library(raybench_harness STATIC
   sha256.cpp
   bench/sweep.cpp
   bench/select.cpp
+  bench/resume.cpp
   stability/cases.cpp
   stability/run.cpp
   stability/table.cpp

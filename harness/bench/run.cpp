@@ -35,6 +35,7 @@
 #include "harness/bench/instructions.h"
 #include "harness/bench/json_text.h"
 #include "harness/bench/median.h"
+#include "harness/bench/resume.h"
 #include "harness/bench/machine_load.h"
 #include "harness/bench/sweep.h"
 #include "harness/context.h"
@@ -438,12 +439,27 @@ int run_bench(const BenchOptions& o) {
     if (cases.empty()) throw std::invalid_argument(o.config + ": no benchmark matches the filter and shard");
 
     SceneCache cache(o.cache_dir.empty() ? SceneCache::default_dir() : std::filesystem::path(o.cache_dir));
-    for (const auto& [key, value] : run_context()) benchmark::AddCustomContext(key, value);
-    benchmark::AddCustomContext("sweep_file", o.config);
-    benchmark::AddCustomContext("sweep_sha256", sweep.sha256);
-    benchmark::AddCustomContext("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count));
-    benchmark::AddCustomContext("raybench_reference", reference_spec);
-    benchmark::AddCustomContext("raybench_baseline", sweep.baseline);
+    RunIdentity context = run_context();
+    context.insert(context.end(), {{"sweep_file", o.config},
+                                   {"sweep_sha256", sweep.sha256},
+                                   {"shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count)},
+                                   {"raybench_reference", reference_spec},
+                                   {"raybench_baseline", sweep.baseline}});
+    for (const auto& [key, value] : context) benchmark::AddCustomContext(key, value);
+
+    // The whole selection, in its order: a resumed run writes all of it.
+    const nlohmann::ordered_json block = raybench_block(sweep, cases);
+    std::vector<std::string> names;
+    for (const BenchCase& c : cases) names.push_back(c.name());
+    MeasuredEntries earlier;
+    if (o.resume && std::filesystem::exists(o.out)) {
+        if (o.instructions) context.emplace_back("raybench_instructions", "");  // compared as present or absent
+        earlier = read_earlier_run(o.out, context, names);
+        std::erase_if(cases, [&](const BenchCase& c) { return earlier.count(c.name()) > 0; });
+        std::cerr << o.out << ": " << earlier.size() << " of " << names.size() << " benchmarks measured already, "
+                  << cases.size() << " to run\n";
+        if (cases.empty()) return 0;  // nothing to do: the file stays as it is
+    }
 
     // The results are written only when the run is over: first make sure
     // they can be (the folder exists and takes a file), not after an hour.
@@ -455,7 +471,6 @@ int run_bench(const BenchOptions& o) {
     int argc = int(argv.size());
     benchmark::Initialize(&argc, argv.data());
 
-    const nlohmann::ordered_json block = raybench_block(sweep, cases);
     BenchRunner runner(sweep, std::move(cases), cache);
     if (o.instructions && under_valgrind()) {
         runner.count_instructions();  // the run_counted below, inside valgrind
@@ -472,6 +487,7 @@ int run_bench(const BenchOptions& o) {
         if (!o.filter.empty()) args.insert(args.end(), {"--filter", o.filter});
         if (o.threads) args.insert(args.end(), {"--threads", std::to_string(*o.threads)});
         if (o.only_needed) args.push_back("--only-needed");
+        if (o.resume) args.insert(args.end(), {"--out", o.out, "--resume"});  // the same benchmarks left to run
         CountedRun counted = run_counted(args);
         benchmark::AddCustomContext("raybench_instructions", counted.valgrind + " callgrind, Ir, one thread");
         runner.set_instructions(std::move(counted.counts));
@@ -485,6 +501,7 @@ int run_bench(const BenchOptions& o) {
         // Failed benchmarks stay in the file as Google Benchmark reports them
         // (error_occurred, error_message): the others' results are kept.
         nlohmann::ordered_json results = nlohmann::ordered_json::parse(non_finite_to_null(reporter.json()));
+        if (o.resume) put_back(results, earlier, names);
         results["raybench"] = block;
         AtomicFile file(o.out);
         file.stream() << results.dump(2) << "\n";

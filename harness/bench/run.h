@@ -16,6 +16,7 @@ struct BenchOptions {
     std::string cache_dir;      ///< empty = SceneCache::default_dir()
     bool only_needed = false;   ///< skip what cannot meet a scene's `needs`
     bool instructions = false;  ///< also count each build's and trace's instructions under callgrind
+    bool resume = false;        ///< run only what `out` lacks (missing or failed), keeping the rest
 };
 
 /// Returns the process exit code.

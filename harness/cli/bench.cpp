@@ -1,5 +1,6 @@
 // `raybench bench --config SWEEP.toml [--out RESULTS.json] [--filter REGEX]
-//                 [--threads T] [--shard i/N] [--cache DIR] [--only-needed] [--instructions]`
+//                 [--threads T] [--shard i/N] [--cache DIR] [--only-needed] [--instructions]
+//                 [--resume]`
 #include <memory>
 
 #include "harness/bench/run.h"
@@ -13,7 +14,7 @@ void add_bench(CLI::App& app) {
     auto threads = std::make_shared<int>(0);
     CLI::App* cmd = app.add_subcommand("bench", "Run a TOML sweep on Google Benchmark");
     cmd->add_option("--config", o->config, "sweep file (.toml)")->required();
-    cmd->add_option("--out", o->out, "write Google Benchmark JSON results here");
+    CLI::Option* out = cmd->add_option("--out", o->out, "write Google Benchmark JSON results here");
     cmd->add_option("--filter", o->filter, "only benchmarks whose name matches this regex");
     cmd->add_option("--threads", *threads, "trace with T threads, replacing the sweep's list")->check(
         CLI::Range(1, 1024));
@@ -23,6 +24,9 @@ void add_bench(CLI::App& app) {
     cmd->add_flag("--instructions", o->instructions,
                   "also count each benchmark's build and trace instructions under valgrind's callgrind "
                   "(deterministic; slow: use a small sweep)");
+    cmd->add_flag("--resume", o->resume,
+                  "finish the partial run in --out: run only the benchmarks it lacks or that failed there")
+        ->needs(out);
     cmd->callback([o, shard, threads] {
         o->shard = Shard::parse(*shard);
         if (*threads > 0) o->threads = *threads;

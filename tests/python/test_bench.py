@@ -348,21 +348,23 @@ def test_a_signal_leaves_the_old_results_and_no_temporary_file(raybench_bin, tmp
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cache", "long.toml", "results.json"]
 
 
-def test_a_write_that_fails_is_an_error_naming_the_file_and_keeps_the_old_results(raybench_bin, cli, tmp_path):
+@pytest.mark.parametrize("room", [0, 4096])
+def test_a_write_that_fails_is_an_error_naming_the_file_and_keeps_the_old_results(raybench_bin, cli, tmp_path, room):
     # A file-size limit makes the write fail as a full disk does (EFBIG for
     # ENOSPC), with no privileges needed; the scene cache is filled first.
     run_bench(cli, tmp_path, SWEEP, "--filter", "bvh")
     out = old_results(tmp_path)
 
     def limit_file_size():
-        resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+        resource.setrlimit(resource.RLIMIT_FSIZE, (room, room))
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past the limit fails instead of killing
 
     r = subprocess.run([raybench_bin, "bench", "--config", tmp_path / "sweep.toml", "--out", out, "--cache",
                         tmp_path / "cache", "--filter", "bvh"], capture_output=True, text=True,
                        preexec_fn=limit_file_size, timeout=300)
     assert r.returncode == 1
-    assert f"raybench: error: {out}: write failed (File too large)" in r.stderr.splitlines()
+    errors = [line for line in r.stderr.splitlines() if "error" in line]
+    assert errors == [f"raybench: error: {out}: write failed (File too large)"], r.stderr
     assert out.read_text() == '{"an": "earlier run"}\n'
     assert not [p for p in tmp_path.iterdir() if ".tmp" in p.name]
 
@@ -374,25 +376,95 @@ def test_an_output_folder_that_does_not_exist_fails_before_anything_runs(cli, tm
     assert "[1/" not in r.stderr  # refused before the first benchmark
 
 
-def test_a_failing_scene_is_reported_first_and_the_others_are_kept(cli, tmp_path):
-    sweep = SWEEP.replace('accels = ["brute:kernel=mt", "brute:kernel=wt", "bvh:split=sah-binned", "embree:quality=medium"]',
+ONE_ACCEL = SWEEP.replace('accels = ["brute:kernel=mt", "brute:kernel=wt", "bvh:split=sah-binned", "embree:quality=medium"]',
                           'accels = ["bvh:split=sah-binned"]')
-    sweep += '\n[[scene]]\nname = "gone"\nmesh = "absent.ply"\n'
-    (tmp_path / "s.toml").write_text(sweep)
+
+
+# A scene that cannot be made: its name in the results, and what its error says.
+BAD_SCENES = {
+    "missing-mesh-file": ('\n[[scene]]\nname = "gone"\nmesh = "absent.ply"\n', "gone/0", "absent.ply: no such file"),
+    # Disjoint triangles: no edge to collapse.
+    "cannot-decimate": ('\n[[scene]]\nname = "gone"\ngenerator = "soup"\ntris = 200\nsimplify = 0.5\n', "gone@0.5/200",
+                        "the decimater stopped at"),
+}
+
+
+@pytest.mark.parametrize("bad", BAD_SCENES)
+def test_a_failing_scene_is_reported_first_and_the_others_are_kept(cli, tmp_path, bad):
+    scene, name, why = BAD_SCENES[bad]
+    (tmp_path / "s.toml").write_text(ONE_ACCEL + scene)
     out = tmp_path / "r.json"
     r = cli("bench", "--config", tmp_path / "s.toml", "--out", out, "--cache", tmp_path / "cache", ok=False)
     assert r.returncode == 1
     lines = r.stderr.splitlines()
     first = next(i for i, line in enumerate(lines) if "scene 'gone'" in line)
-    assert "absent.ply: no such file" in lines[first] and first < min(i for i, l in enumerate(lines) if l.startswith("[1/"))
+    assert why in lines[first] and first < min(i for i, l in enumerate(lines) if l.startswith("[1/"))
     assert lines[-1] == f"raybench: error: 2 benchmark(s) failed; the others' results are in {out}"
     data = json.loads(out.read_text())
     failed = {e["name"] for e in data["benchmarks"] if e.get("error_occurred")}
     kept = {e["run_name"] for e in data["benchmarks"] if not e.get("error_occurred")}
-    assert failed == {"gone/0/random/bvh:split=sah-binned/closest/1", "gone/0/random/bvh:split=sah-binned/any/1"}
+    assert failed == {f"{name}/random/bvh:split=sah-binned/closest/1", f"{name}/random/bvh:split=sah-binned/any/1"}
     assert kept == {"ball/400/random/bvh:split=sah-binned/closest/1", "ball/400/random/bvh:split=sah-binned/any/1"}
+    assert all(why in e["error_message"] for e in data["benchmarks"] if e.get("error_occurred"))
     summary = reports_cli("table", out, "--baseline", "bvh:split=sah-binned", ok=False)
-    assert summary.returncode == 0 and "'gone/0/random/bvh:split=sah-binned/closest/1' failed" in summary.stderr
+    assert summary.returncode == 0 and f"'{name}/random/bvh:split=sah-binned/closest/1' failed" in summary.stderr
+
+
+RESUMABLE = SWEEP.replace('"brute:kernel=mt", "brute:kernel=wt", "bvh:split=sah-binned", "embree:quality=medium"',
+                          '"bvh:split=sah-binned", "brute"').replace("repetitions = 2", "repetitions = 1")
+IN_ORDER = [f"ball/400/random/{spec}/{query}/1" for spec in ("bvh:split=sah-binned", "brute")
+            for query in ("closest", "any")]
+
+
+def test_resume_runs_only_what_the_file_lacks_or_failed(cli, tmp_path):
+    (tmp_path / "s.toml").write_text(RESUMABLE)
+    out = tmp_path / "r.json"
+
+    def bench(*extra):
+        return cli("bench", "--config", tmp_path / "s.toml", "--out", out, "--cache", tmp_path / "cache", *extra,
+                   ok=False)
+
+    assert bench("--resume", "--filter", "closest").returncode == 0  # no file yet: a run like any other
+    partial = json.loads(out.read_text())
+    kept = [e for e in partial["benchmarks"] if e["run_name"] == IN_ORDER[0]]
+    for e in partial["benchmarks"]:
+        if e["run_name"] == IN_ORDER[2]:
+            e.update(error_occurred=True, error_message="the machine went down")
+    out.write_text(json.dumps(partial))
+    r = bench("--resume")
+    assert r.returncode == 0 and f"{out}: 1 of 4 benchmarks measured already, 3 to run" in r.stderr, r.stderr
+    data = json.loads(out.read_text())
+    assert list(dict.fromkeys(e["run_name"] for e in data["benchmarks"])) == IN_ORDER
+    assert [e for e in data["benchmarks"] if e["run_name"] == IN_ORDER[0]] == kept
+    assert not any(e.get("error_occurred") for e in data["benchmarks"])
+    # Nothing left to run: the file stays as it is.
+    before = out.read_bytes()
+    r = bench("--resume")
+    assert r.returncode == 0 and "4 of 4 benchmarks measured already, 0 to run" in r.stderr and "[1/" not in r.stderr
+    assert out.read_bytes() == before
+
+    # Another run's file is refused, one line naming what differs, and left as it was.
+    def refused(text, *extra):
+        r = bench("--resume", *extra)
+        errors = r.stderr.splitlines()
+        assert r.returncode == 1 and len(errors) == 1 and errors[0].startswith("raybench: error: "), r.stderr
+        assert text in errors[0], r.stderr
+        return r
+
+    for key, value in [("sweep_sha256", "0" * 64), ("raybench_commit", "0123456789ab"),
+                       ("machine_fingerprint", "00112233aabbccdd"), ("shard", "2/2")]:
+        other = json.loads(before)
+        other["context"][key] = value
+        out.write_text(json.dumps(other))
+        refused(f"{out}: cannot resume: {key} '{value}' differs from this run's")
+        assert json.loads(out.read_text()) == other
+    out.write_bytes(before)
+    refused("which this run does not select", "--threads", "2")
+    out.write_text("{ half a file")
+    refused(f"{out}: cannot resume: not a raybench results file")
+    assert out.read_text() == "{ half a file"
+    r = cli("bench", "--config", tmp_path / "s.toml", "--resume", ok=False)
+    assert r.returncode == 1 and "--resume requires --out" in r.stderr, r.stderr
 
 
 def test_a_replaced_mesh_file_is_another_scene_to_compare(cli, tmp_path):

@@ -1,6 +1,9 @@
 """Bad input of any kind: exit code 1, one clear message on stderr naming
 what was wrong, and no output file created or touched (DESIGN.md)."""
 
+import os
+import re
+import socket
 import subprocess
 
 import pytest
@@ -147,3 +150,25 @@ def test_trace_checks_its_outputs_before_reading_or_tracing(cli, tmp_path, bad):
             "--out", outputs["out"], "--stats", outputs["stats"], ok=False)
     assert r.returncode == 1 and f"{outputs[bad]}: cannot write (No such file or directory)" in r.stderr, r.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ok.csv"]
+
+
+def test_a_killed_writers_temporary_file_is_removed_by_the_next_writer(cli, tmp_path):
+    """SIGKILL leaves a temporary file beside the target; the next writer into
+    that folder removes it once its process is gone, on this host only."""
+    host = re.sub(r"[^A-Za-z0-9-]", "_", socket.gethostname()[:32]) or "localhost"
+    gone = subprocess.Popen(["true"])
+    gone.wait()
+    inputs, outputs = tmp_path / "in", tmp_path / "out"
+    inputs.mkdir()
+    outputs.mkdir()
+    (inputs / "ok.obj").write_text(TRIANGLES_OBJ)
+    (inputs / "ok.csv").write_text(RAYS_CSV)
+    stale = outputs / f"hits.csv.tmp.{host}.{gone.pid}.12345"
+    kept = [outputs / f"hits.csv.tmp.{host}.{os.getpid()}.12345",  # its writer is alive
+            outputs / f"hits.csv.tmp.other-host.{gone.pid}.12345",  # another host's process: unknown here
+            outputs / f"notes.tmp.{host}"]  # not a temporary file's name
+    for path in (stale, *kept):
+        path.write_text("half a file")
+    cli("trace", "--mesh", inputs / "ok.obj", "--rays", inputs / "ok.csv", "--accel", "brute",
+        "--out", outputs / "hits.csv")
+    assert sorted(p.name for p in outputs.iterdir()) == sorted(["hits.csv", *(p.name for p in kept)])
