@@ -31,7 +31,7 @@ std::string quoted(const nlohmann::ordered_json& v) {
 
 }  // namespace
 
-MeasuredEntries read_earlier_run(const std::string& path, const RunIdentity& identity,
+MeasuredEntries read_earlier_run(const std::string& path, const RunIdentity* identity,
                                  const std::vector<std::string>& names) {
     std::ifstream in(path);
     if (!in) throw std::runtime_error(path + ": cannot read");
@@ -40,18 +40,20 @@ MeasuredEntries read_earlier_run(const std::string& path, const RunIdentity& ide
         !data.contains("benchmarks") || !data["benchmarks"].is_array())
         refuse(path, "not a raybench results file");
     const nlohmann::ordered_json& context = data["context"];
-    for (const std::string& key : resume_identity_keys()) {
-        const auto mine = std::find_if(identity.begin(), identity.end(), [&](const auto& kv) { return kv.first == key; });
-        const bool here = mine != identity.end(), there = context.contains(key);
-        if (here != there && key == "raybench_instructions")
-            refuse(path, there ? "it counted instructions and this run does not (--instructions)"
-                               : "this run counts instructions and it did not (--instructions)");
-        if (here != there)
-            refuse(path, there ? "it has " + key + " " + quoted(context[key]) + ", which this run lacks"
-                               : "it lacks " + key + ", which this run has ('" + mine->second + "')");
-        if (here && key != "raybench_instructions" && context[key] != mine->second)
-            refuse(path, key + " " + quoted(context[key]) + " differs from this run's '" + mine->second + "'");
-    }
+    if (identity)  // else not compared (see the header)
+        for (const std::string& key : resume_identity_keys()) {
+            const auto mine =
+                std::find_if(identity->begin(), identity->end(), [&](const auto& kv) { return kv.first == key; });
+            const bool here = mine != identity->end(), there = context.contains(key);
+            if (here != there && key == "raybench_instructions")
+                refuse(path, there ? "it counted instructions and this run does not (--instructions)"
+                                   : "this run counts instructions and it did not (--instructions)");
+            if (here != there)
+                refuse(path, there ? "it has " + key + " " + quoted(context[key]) + ", which this run lacks"
+                                   : "it lacks " + key + ", which this run has ('" + mine->second + "')");
+            if (here && key != "raybench_instructions" && context[key] != mine->second)
+                refuse(path, key + " " + quoted(context[key]) + " differs from this run's '" + mine->second + "'");
+        }
     const std::set<std::string> selected(names.begin(), names.end());
     MeasuredEntries measured;
     std::set<std::string> failed;

@@ -32,7 +32,9 @@ using MeasuredEntries = std::map<std::string, std::vector<nlohmann::ordered_json
 /// file, when a key of the identity differs, or when it holds a benchmark
 /// the run does not select (another filter, thread count, --only-needed).
 /// A benchmark with an entry that failed (error_occurred) is not measured.
-MeasuredEntries read_earlier_run(const std::string& path, const RunIdentity& identity,
+/// A null `identity` is not compared: the run under valgrind that counts a
+/// resumed run's instructions (its Embree ISA differs) was checked by it.
+MeasuredEntries read_earlier_run(const std::string& path, const RunIdentity* identity,
                                  const std::vector<std::string>& names);
 
 /// Puts the earlier benchmarks back into this run's results: every benchmark

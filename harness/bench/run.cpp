@@ -454,7 +454,7 @@ int run_bench(const BenchOptions& o) {
     MeasuredEntries earlier;
     if (o.resume && std::filesystem::exists(o.out)) {
         if (o.instructions) context.emplace_back("raybench_instructions", "");  // compared as present or absent
-        earlier = read_earlier_run(o.out, context, names);
+        earlier = read_earlier_run(o.out, o.instructions && under_valgrind() ? nullptr : &context, names);
         std::erase_if(cases, [&](const BenchCase& c) { return earlier.count(c.name()) > 0; });
         std::cerr << o.out << ": " << earlier.size() << " of " << names.size() << " benchmarks measured already, "
                   << cases.size() << " to run\n";
