@@ -152,10 +152,13 @@ def family_key(palette, families):
 
 
 def verdict_section(results, history_db) -> str:
-    """What a person must see first: the newest run judged against its
-    history (as `history check` judges it), and a busy machine."""
+    """What a person must see first: the benchmarks that failed, the newest
+    run judged against its history (as `history check` judges it), and a
+    busy machine."""
     newest = max(results, key=lambda r: str(r.context.get("date", "")))
-    body = []
+    body = [f"<p class=\"warning\">{len(r.failed)} benchmark(s) of {e(Path(r.path).name)} failed and are not shown: "
+            + "; ".join(f"{e(name)} ({e(message)})" for name, message in r.failed.items()) + "</p>"
+            for r in results if r.failed]
     if (note := load_note(newest.benchmarks)):
         body.append(f"<p class=\"warning\">{e(note)} Its timings are less certain than usual.</p>")
     if history_db is not None:

@@ -111,3 +111,13 @@ def test_a_benchmark_that_failed_is_a_regression_not_a_missing_one(tmp_path, bas
     # Failed in the base only: the new run measured it again, nothing to report.
     r = compare(write(tmp_path / "c.json", failed(base, target)), tmp_path / "a.json")
     assert r.returncode == 0 and "error_occurred" not in r.stdout, r.stdout
+
+
+def test_the_report_names_a_benchmark_that_failed(tmp_path, base):
+    from reports.html import verdict_section
+    from reports.model import load_results
+
+    target = "sphere/10000/random/kdtree:split=sah/closest/1"
+    results = load_results(write(tmp_path / "b.json", failed(base, target)), warn=lambda m: None)
+    assert (f"1 benchmark(s) of b.json failed and are not shown: {target} (scene &#x27;x&#x27;: no such file)"
+            in verdict_section([results], None))
