@@ -1,6 +1,6 @@
 // `raybench bench --config SWEEP.toml [--out RESULTS.json] [--filter REGEX]
 //                 [--threads T] [--shard i/N] [--cache DIR] [--only-needed] [--instructions]
-//                 [--order-seed N]`
+//                 [--resume] [--order-seed N]`
 #include <memory>
 
 #include "harness/bench/run.h"
@@ -14,7 +14,7 @@ void add_bench(CLI::App& app) {
     auto threads = std::make_shared<int>(0);
     CLI::App* cmd = app.add_subcommand("bench", "Run a TOML sweep on Google Benchmark");
     cmd->add_option("--config", o->config, "sweep file (.toml)")->required();
-    cmd->add_option("--out", o->out, "write Google Benchmark JSON results here");
+    CLI::Option* out = cmd->add_option("--out", o->out, "write Google Benchmark JSON results here");
     cmd->add_option("--filter", o->filter, "only benchmarks whose name matches this regex");
     cmd->add_option("--threads", *threads, "trace with T threads, replacing the sweep's list")->check(
         CLI::Range(1, 1024));
@@ -24,6 +24,9 @@ void add_bench(CLI::App& app) {
     cmd->add_flag("--instructions", o->instructions,
                   "also count each benchmark's build and trace instructions under valgrind's callgrind "
                   "(deterministic; slow: use a small sweep)");
+    cmd->add_flag("--resume", o->resume,
+                  "finish the partial run in --out: run only the benchmarks it lacks or that failed there")
+        ->needs(out);
     cmd->add_option("--order-seed", o->order_seed,
                     "the order of the interleaved repetitions (a run's context records its raybench_order_seed)");
     cmd->callback([o, shard, threads] {
