@@ -17,14 +17,25 @@ struct RayT {
 
 using Ray = RayT<float>;
 
-/// Whether a ray can hit anything at all. By convention a ray with a NaN or
-/// infinite origin or direction, a NaN bound, or `tmin > tmax` hits nothing;
-/// every accelerator checks this once per ray, so no kernel or traversal ever
-/// sees such a ray (and none can stall on one).
+/// The largest coordinate magnitude raybench traces. Embree ignores vertices
+/// beyond its FLT_LARGE (1.844e18) and aborts the process on a ray component
+/// beyond it, so mesh files with such vertices are refused, and a ray with
+/// such a component is untraceable in every structure alike.
+inline constexpr float max_magnitude = 1.8e18f;
+
+/// Whether a ray can hit anything at all. By convention a ray with a NaN,
+/// infinite or beyond-`max_magnitude` origin or direction component, a NaN
+/// bound, or `tmin > tmax` hits nothing; every accelerator checks this once
+/// per ray, so no kernel, traversal or engine ever sees such a ray (and none
+/// can stall or abort on one).
 template <class T>
 inline bool is_traceable(const RayT<T>& r) {
-    return is_finite(r.org) && is_finite(r.dir) && !std::isnan(r.tmin) && !std::isnan(r.tmax) &&
-           r.tmin <= r.tmax && !(r.dir.x == 0 && r.dir.y == 0 && r.dir.z == 0);
+    const auto within = [](const Vec3<T>& v) {  // false for NaN too
+        return std::abs(v.x) <= T(max_magnitude) && std::abs(v.y) <= T(max_magnitude) &&
+               std::abs(v.z) <= T(max_magnitude);
+    };
+    return within(r.org) && within(r.dir) && !std::isnan(r.tmin) && !std::isnan(r.tmax) && r.tmin <= r.tmax &&
+           !(r.dir.x == 0 && r.dir.y == 0 && r.dir.z == 0);
 }
 
 }  // namespace raybench

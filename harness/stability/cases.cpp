@@ -267,9 +267,9 @@ StabilityCase degenerate_only(CaseSize size) {
 }
 
 // 13. Rays no structure may trace: each is a ray from inside the sphere with
-// one thing wrong (a NaN or infinite component, a NaN bound, tmin > tmax, a
-// zero direction) or with an interval that contains no surface point
-// ([-0, -0] and [+inf, +inf] from inside, [-inf, -inf]).
+// one thing wrong (a NaN or infinite component, one beyond max_magnitude, a
+// NaN bound, tmin > tmax, a zero direction) or with an interval that contains
+// no surface point ([-0, -0] and [+inf, +inf] from inside, [-inf, -inf]).
 StabilityCase untraceable(CaseSize size) {
     Mesh mesh = generated("sphere", size);
     const std::vector<Ray> base = generate_rays("inside", mesh, sizes(size).rays, seed);
@@ -278,8 +278,8 @@ StabilityCase untraceable(CaseSize size) {
     for (std::size_t i = 0; i < base.size(); ++i) {
         Ray r = base[i];
         r.tmin = -0.0f;
-        const auto axis = int(i / 12 % 3);
-        switch (i % 12) {
+        const auto axis = int(i / 14 % 3);
+        switch (i % 14) {
             case 0: r.org[axis] = nan; break;
             case 1: r.dir[axis] = nan; break;
             case 2: r.org[axis] = inf; break;
@@ -292,6 +292,8 @@ StabilityCase untraceable(CaseSize size) {
             case 9: r.tmin = inf; break;
             case 10: r.tmin = -inf, r.tmax = -inf; break;
             case 11: r.org[axis] = -inf, r.dir[axis] = nan, r.tmin = inf, r.tmax = -inf; break;
+            case 12: r.org[axis] = -1e19f; break;  // Embree would abort on these
+            case 13: r.dir[axis] = 1e19f; break;
         }
         rays.push_back(r);
     }
@@ -376,7 +378,7 @@ const std::vector<CaseInfo>& stability_cases() {
          [](S s) { return judged_by_reference(generated("coplanar", s, {{"shift", "0"}}), "random", s); }},
         {"12", "zero-area", "only zero-area and collinear triangles, rays at their vertices and sides",
          "no ray hits", degenerate_only},
-        {"13", "untraceable", "NaN/inf components, NaN bounds, tmin > tmax, zero direction, empty intervals",
+        {"13", "untraceable", "NaN/inf/huge components, NaN bounds, tmin > tmax, zero direction, empty intervals",
          "no ray hits, no stall", untraceable},
         {"14", "interval-ends", "hits exactly at t = tmin and t = tmax, and one float outside",
          "both ends inclusive (DESIGN.md)", interval_ends},

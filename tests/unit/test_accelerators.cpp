@@ -62,6 +62,9 @@ TEST_P(EveryAccelerator, UntraceableRaysHitNothing) {
         {{inf, 0.5f, 1}, {0, 0, -1}},        {{0.5f, 0.5f, 1}, {0, 0, -inf}},
         {{0.5f, 0.5f, 1}, {0, 0, 0}},        {{0.5f, 0.5f, 1}, {0, 0, -1}, 2.0f, 1.0f},
         {{0.5f, 0.5f, 1}, {0, 0, -1}, nan},  {{0.5f, 0.5f, 1}, {0, 0, -1}, 0, nan},
+        // Finite, and each would hit the quad, but beyond max_magnitude
+        // (Embree aborts on components beyond 1.844e18).
+        {{0.5f, 0.5f, 1}, {0, 0, -1e19f}},   {{0.5f, 0.5f, 1e19f}, {0, 0, -1}},
     };
     for (const Ray& r : bad) {
         EXPECT_FALSE(closest(quad, r).found());
