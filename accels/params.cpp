@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "accels/core/excerpt.h"
 #include "accels/core/text.h"
 
 namespace raybench {
@@ -64,13 +65,13 @@ std::optional<ParamProblem> check_params(const std::string& owner, const std::ve
         if (!p) {
             std::vector<std::string> keys;
             for (const ParamInfo& q : schema) keys.push_back(q.key);
-            return ParamProblem{key, owner + ": unknown parameter '" + key + "', expected " +
+            return ParamProblem{key, owner + ": unknown parameter " + excerpt(key) + ", expected " +
                                          (keys.empty() ? "none" : "one of " + join(keys))};
         }
         for (std::size_t j = 0; j < i; ++j)
-            if (given[j].first == key) return ParamProblem{key, owner + ": parameter '" + key + "' given twice"};
+            if (given[j].first == key) return ParamProblem{key, owner + ": parameter " + excerpt(key) + " given twice"};
         if (!accepts(*p, value))
-            return ParamProblem{key, owner + ": bad value '" + value + "' for '" + key + "', expected " +
+            return ParamProblem{key, owner + ": bad value " + excerpt(value) + " for " + excerpt(key) + ", expected " +
                                          (p->number == ParamInfo::Number::none ? "one of " : "") + describe_values(*p)};
     }
     return std::nullopt;
@@ -88,7 +89,7 @@ ParamValues with_defaults(const std::vector<ParamInfo>& schema, const ParamValue
 }
 
 std::string unknown_name(const std::string& what, const std::string& name, const std::vector<std::string>& known) {
-    return "unknown " + what + " '" + name + "', expected one of " + join(known);
+    return "unknown " + what + " " + excerpt(name) + ", expected one of " + join(known);
 }
 
 }  // namespace raybench

@@ -1,5 +1,6 @@
 #include "accels/spec.h"
 
+#include "accels/core/excerpt.h"
 #include "accels/core/text.h"
 
 #include <sstream>
@@ -37,7 +38,7 @@ KernelKind Spec::kernel() const {
     const std::string& k = get("kernel");
     for (const KernelInfo& info : kernel_table)
         if (k == info.name) return info.kind;
-    throw SpecError("unknown kernel '" + k + "'");
+    throw SpecError("unknown kernel " + excerpt(k));
 }
 
 std::string Spec::canonical() const {
@@ -83,10 +84,10 @@ Spec parse_spec(const std::string& text) {
         while (std::getline(items, item, ',')) {
             const std::size_t eq = item.find('=');
             if (eq == std::string::npos || eq == 0)
-                throw SpecError("malformed parameter '" + item + "' in '" + text + "', expected key=value");
+                throw SpecError("malformed parameter " + excerpt(item) + " in " + excerpt(text) + ", expected key=value");
             given.emplace_back(item.substr(0, eq), item.substr(eq + 1));
         }
-        if (!text.empty() && text.back() == ',') throw SpecError("trailing ',' in '" + text + "'");
+        if (!text.empty() && text.back() == ',') throw SpecError("trailing ',' in " + excerpt(text));
     }
     spec.values_ = resolve_params<SpecError>("accelerator '" + info.name + "'", info.params, given);
     return spec;

@@ -27,15 +27,18 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <span>
 #include <sstream>
 #include <string_view>
 #include <vector>
 
+#include "accels/core/excerpt.h"
+#include "accels/core/ray.h"
 #include "datasets_gen/atomic_file.h"
-#include "datasets_gen/excerpt.h"
 
 namespace raybench {
 namespace {
@@ -49,7 +52,7 @@ using Polygon = std::vector<std::int64_t>;
 
 /// Embree silently ignores vertices beyond this magnitude; such a mesh would
 /// compare Embree against a different scene, so the file is refused instead.
-constexpr double max_coordinate = 1.8e18;
+constexpr double max_coordinate = max_magnitude;
 
 std::string lower(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -437,6 +440,7 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
         std::string name;
         bool list = false;
         std::size_t min_bytes = 0;  // in a binary body: a scalar's size, a list's count's size
+        std::string type, count_type;  // a scalar's or a list item's; a list's count's
     };
     // The scalar types of the PLY specification, with the sized aliases most writers use.
     auto type_size = [&](std::string_view type, std::size_t line) -> std::size_t {
@@ -453,10 +457,34 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
         std::size_t count = 0;
         std::vector<Property> properties;
     };
+    // OpenMesh's binary reader reads some types of the specification wrongly
+    // (coordinates as zeros, float corner indices as garbage, a corner count
+    // of most types as nothing at all), often without failing: such a file
+    // is refused by what it declares, with the types the reader does take.
+    const auto check_openmesh_reads = [](const FileContext& file, const std::vector<Element>& elements) {
+        const auto refuse = [&](const Property& p, std::string_view what, std::string_view types,
+                                const std::string& type) {
+            file.fail("binary PLY property " + excerpt(p.name) + ": OpenMesh reads its " + std::string(what) +
+                      " only as " + std::string(types) + ", not " + excerpt(type));
+        };
+        static const std::set<std::string_view> reals = {"float", "float32", "double", "float64"};
+        static const std::set<std::string_view> counts = {"uchar", "uint8", "uint16", "int"};
+        for (const Element& e : elements)
+            for (const Property& p : e.properties) {
+                if (e.name == "vertex" && !p.list && (p.name == "x" || p.name == "y" || p.name == "z") &&
+                    !reals.contains(p.type))
+                    refuse(p, "coordinates", "float, float32, double or float64", p.type);
+                if (e.name == "face" && p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) {
+                    if (!counts.contains(p.count_type))
+                        refuse(p, "corner count", "uchar, uint8, uint16 or int", p.count_type);
+                    if (reals.contains(p.type)) refuse(p, "corner indices", "integers", p.type);
+                }
+            }
+    };
     LineScanner lines(text);
     std::string_view line;
     lines.next(line, false);
-    if (LineScanner::tokens(line)[0] != "ply") file.fail("line 1: expected 'ply'");
+    if (LineScanner::tokens(line)[0] != "ply") file.fail("line 1: expected 'ply', found " + excerpt(line));
     std::string format;
     std::vector<Element> elements;
     for (;;) {
@@ -476,7 +504,8 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
             const bool list = tok[1] == "list";
             if (list && tok.size() < 5) file.fail_at(n, "a list property needs a count type, an item type and a name");
             if (list) type_size(tok[3], n);
-            elements.back().properties.push_back({std::string(tok.back()), list, type_size(tok[list ? 2 : 1], n)});
+            elements.back().properties.push_back({std::string(tok.back()), list, type_size(tok[list ? 2 : 1], n),
+                                                  std::string(tok[list ? 3 : 1]), list ? std::string(tok[2]) : ""});
         } else if (tok[0] != "comment" && tok[0] != "obj_info") {
             file.fail_at(n, "unexpected header line " + excerpt(line));
         }
@@ -498,6 +527,7 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
             counts.push_back({e.count, bytes, excerpt(e.name) + " elements"});
         }
         file.check_fits(lines.rest().size(), counts, "binary PLY");
+        check_openmesh_reads(file, elements);
         return d;
     }
     d.polygons.emplace();
@@ -505,12 +535,13 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
         const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
         for (std::size_t i = 0; i < e.count; ++i) {
             if (!lines.next(line, false))
-                file.fail("truncated: " + std::to_string(i) + " of " + std::to_string(e.count) + " " + e.name + "s");
+                file.fail("truncated: " + std::to_string(i) + " of " + std::to_string(e.count) + " " + excerpt(e.name) +
+                          " elements");
             const auto tok = LineScanner::tokens(line);
             const std::size_t n = lines.line_number();
             std::size_t t = 0;
             auto take = [&] {
-                if (t == tok.size()) file.fail_at(n, e.name + " " + std::to_string(i) + " has too few values");
+                if (t == tok.size()) file.fail_at(n, excerpt(e.name) + " element " + std::to_string(i) + " has too few values");
                 return tok[t++];
             };
             std::array<std::string_view, 3> xyz;
@@ -530,7 +561,7 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
                     if (is_vertex && p.name.size() == 1 && p.name[0] >= 'x' && p.name[0] <= 'z') xyz[p.name[0] - 'x'] = value;
                 }
             }
-            if (t != tok.size()) file.fail_at(n, e.name + " " + std::to_string(i) + " has too many values");
+            if (t != tok.size()) file.fail_at(n, excerpt(e.name) + " element " + std::to_string(i) + " has too many values");
             if (is_vertex) file.check_vertex(xyz, i, n);
         }
     }
@@ -671,6 +702,20 @@ Mesh build_mesh(const FileContext& file, const std::vector<om::Vec3d>& points, c
     return Mesh(std::move(vertices), std::move(triangles));
 }
 
+/// Some of OpenMesh's complaints bypass omerr and go straight to std::cerr:
+/// it is muted while OpenMesh reads (meshes are read before any thread
+/// starts, so nothing else is writing to it then).
+class MutedCerr {
+public:
+    MutedCerr() : saved_(std::cerr.rdbuf(nullptr)) {}
+    ~MutedCerr() { std::cerr.rdbuf(saved_); }  // rdbuf() also clears the badbit a null buffer set
+    MutedCerr(const MutedCerr&) = delete;
+    MutedCerr& operator=(const MutedCerr&) = delete;
+
+private:
+    std::streambuf* saved_;
+};
+
 /// OpenMesh reports on omerr/omlog; we report errors ourselves.
 void silence_openmesh() {
     static const bool silenced = [] {
@@ -721,9 +766,11 @@ Mesh read_mesh(const std::string& path) {
     PolygonImporter read;
     om::IO::Options options;
     std::istringstream clean(declared.openmesh_text);
-    const bool read_ok = declared.openmesh_text.empty()
-                             ? om::IO::IOManager().read(path, read, options)
-                             : om::IO::IOManager().read(clean, ext.substr(1), read, options);
+    const bool read_ok = [&] {
+        const MutedCerr muted;
+        return declared.openmesh_text.empty() ? om::IO::IOManager().read(path, read, options)
+                                              : om::IO::IOManager().read(clean, ext.substr(1), read, options);
+    }();
     if (!read_ok) {
         // The readers add a face once its corner list is read, so the last
         // face they added is the one the file ended in.

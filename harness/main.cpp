@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 
+#include "accels/core/excerpt.h"
 #include "harness/cli/commands.h"
 
 int main(int argc, char** argv) {
@@ -25,12 +26,12 @@ int main(int argc, char** argv) {
     } catch (const CLI::RuntimeError& e) {
         return e.get_exit_code();  // a command that reported its own failure
     } catch (const CLI::ParseError& e) {
-        // CLI11 has an exit code per error class; the contract is 1 for all.
-        std::cerr << "raybench: error: " << e.what() << "\n";
-        if (e.get_exit_code() != 0) std::cerr << "Run with --help for more information.\n";
+        // CLI11 has an exit code per error class; the contract is 1 for all,
+        // and one line (CLI11's own hint would be a second).
+        std::cerr << "raybench: error: " << raybench::one_line(e.what()) << " (see --help)\n";
         return e.get_exit_code() == 0 ? 0 : 1;
     } catch (const std::exception& e) {
-        std::cerr << "raybench: error: " << e.what() << "\n";
+        std::cerr << "raybench: error: " << raybench::one_line(e.what()) << "\n";
         return 1;
     }
     return 0;

@@ -7,8 +7,8 @@
 #include <iterator>
 #include <string_view>
 
+#include "accels/core/excerpt.h"
 #include "datasets_gen/atomic_file.h"
-#include "datasets_gen/excerpt.h"
 
 namespace raybench {
 namespace {

@@ -13,10 +13,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "accels/accelerator.h"
+#include "accels/core/excerpt.h"
 #include "accels/core/fp_mode.h"
 #include "datasets_gen/generators/generator.h"
 #include "datasets_gen/rays/ray_kinds.h"
@@ -103,14 +105,16 @@ int measure(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc > 5 || (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h"))) {
+    if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
         std::printf("%s\n", usage);
-        return argc > 5 ? 1 : 0;
+        return 0;
     }
     try {
+        if (argc > 5) throw std::invalid_argument(std::to_string(argc - 1) + " arguments, at most 4 expected");
         return measure(argc, argv);
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "raybench_overhead: error: %s\n%s\n", e.what(), usage);
+        // One line, as every raybench error: the usage rides along in it.
+        std::fprintf(stderr, "raybench_overhead: error: %s (%s)\n", raybench::one_line(e.what()).c_str(), usage);
         return 1;
     }
 }

@@ -5,6 +5,15 @@
 
 namespace raybench::cli {
 
+/// For an unsigned option (a count, a seed): CLI11 reads "-5" into one as
+/// 2^64 - 5, which then passes for a huge count, so a sign is refused.
+inline const CLI::Validator unsigned_number(
+    [](std::string& value) {
+        const std::size_t first = value.find_first_not_of(" \t");
+        return first != std::string::npos && value[first] == '-' ? value + " is negative" : std::string();
+    },
+    "", "unsigned");
+
 void add_list(CLI::App& app);
 void add_gen(CLI::App& app);
 void add_rays(CLI::App& app);

@@ -31,8 +31,8 @@ void add_gen(CLI::App& app) {
     auto o = std::make_shared<GenOptions>();
     CLI::App* cmd = app.add_subcommand("gen", "Generate a procedural mesh");
     cmd->add_option("generator", o->generator, "generator name (see `raybench list`)")->required();
-    cmd->add_option("--tris", o->tris, "target triangle count")->capture_default_str();
-    cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+    cmd->add_option("--tris", o->tris, "target triangle count")->capture_default_str()->check(unsigned_number);
+    cmd->add_option("--seed", o->seed, "random seed")->capture_default_str()->check(unsigned_number);
     cmd->add_option("--set", o->set, "generator parameter key=value (repeatable)");
     cmd->add_option("--out", o->out, "output mesh (.ply, .obj or .off)")->required();
     cmd->callback([o] { run(*o); });

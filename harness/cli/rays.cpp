@@ -32,8 +32,8 @@ void add_rays(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("rays", "Generate a set of rays for a mesh");
     cmd->add_option("kind", o->kind, "ray kind (see `raybench list`)")->required();
     cmd->add_option("--mesh", o->mesh, "mesh the rays are aimed at")->required();
-    cmd->add_option("--count", o->count, "number of rays")->capture_default_str();
-    cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+    cmd->add_option("--count", o->count, "number of rays")->capture_default_str()->check(unsigned_number);
+    cmd->add_option("--seed", o->seed, "random seed")->capture_default_str()->check(unsigned_number);
     cmd->add_option("--set", o->set, "ray-kind parameter key=value (repeatable)");
     cmd->add_option("--out", o->out, "output rays (.csv)")->required();
     cmd->callback([o] { run(*o); });

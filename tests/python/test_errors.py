@@ -48,6 +48,9 @@ CASES = {
     # Refused at once, not after memory runs out.
     "rays-too-many": ({}, "rays random --mesh {dir}/ok.obj --count 500000000 --out {out}",
                       ("--count 500000000", "more than 100000000")),
+    # CLI11 would read -5 as 2^64 - 5.
+    "gen-negative-tris": ({}, "gen sphere --tris -5 --out {out}", ("--tris", "-5 is negative")),
+    "rays-negative-count": ({}, "rays random --mesh {dir}/ok.obj --count -5 --out {out}", ("--count", "-5 is negative")),
 }
 
 
@@ -75,8 +78,7 @@ def check_message(case, result):
     expected = (expected,) if isinstance(expected, str) else expected
     assert result.returncode == 1, f"exit {result.returncode}, stderr: {result.stderr}"
     lines = [line for line in result.stderr.splitlines() if line.strip()]
-    # One message (CLI11 may add a "Run with --help" hint line).
-    assert 1 <= len(lines) <= 2, result.stderr
+    assert len(lines) == 1, result.stderr
     for text in expected:
         assert text in lines[0], f"stderr does not name {text!r}: {result.stderr}"
 
@@ -127,11 +129,13 @@ def test_output_to_a_fifo_is_written_in_place(cli, tmp_path):
 
 
 @pytest.mark.parametrize("args, named", [(["bvh", "12x"], "TRIS '12x'"), (["bvh", "100", "0"], "RAYS '0'"),
-                                         (["bvh:split=nope", "100", "100"], "'nope'")])
+                                         (["bvh:split=nope", "100", "100"], "'nope'"),
+                                         (["bvh", "1", "1", "1", "1"], "5 arguments")])
 def test_the_overhead_tool_names_a_bad_argument(raybench_bin, args, named):
     overhead = raybench_bin.parent / "raybench_overhead"
     r = subprocess.run([overhead, *args], capture_output=True, text=True)
     assert r.returncode == 1 and named in r.stderr and "usage: raybench_overhead" in r.stderr, r.stderr
+    assert r.stderr.count("\n") == 1, r.stderr
     r = subprocess.run([overhead, "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.startswith("usage: raybench_overhead")
 

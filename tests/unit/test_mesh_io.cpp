@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -281,6 +282,14 @@ std::string ply_binary_header(const std::string& vertices, const std::string& fa
            "\nproperty list uchar int vertex_indices\nend_header\n";
 }
 
+/// One triangle's binary PLY header with the given types of coordinates,
+/// corner count and corner indices, and zeros for a body.
+std::string typed_ply(const std::string& coordinate, const std::string& count, const std::string& index) {
+    return "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty " + coordinate + " x\nproperty " +
+           coordinate + " y\nproperty " + coordinate + " z\nelement face 1\nproperty list " + count + " " + index +
+           " vertex_indices\nend_header\n" + std::string(64, '\0');
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Malformed, BadMeshFile,
     ::testing::Values(
@@ -293,12 +302,12 @@ INSTANTIATE_TEST_SUITE_P(
         // Truncated.
         BadFile{"short.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", {"truncated", "1 of 2 faces"}},
         BadFile{"short_v.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", {"truncated", "2 of 3 vertices"}},
-        BadFile{"short.ply", ply_ascii_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", {"truncated", "1 of 2 faces"}},
+        BadFile{"short.ply", ply_ascii_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", {"truncated", "1 of 2 'face' elements"}},
         BadFile{"short_bin.ply", binary_ply(tri, {{0, 1, 2}}, 2), {"truncated", "face 1 of 2"}},
         BadFile{"short.stl", binary_stl(3, {{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}}), {"truncated", "1 of 3 facets"}},
         BadFile{"stub.stl", std::string(40, '\0'), {"truncated"}},
         BadFile{"open.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n", {"truncated", "facet 0"}},
-        BadFile{"short_face.ply", ply_ascii_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n3 0 1 2\n", {"line 13", "face 0"}},
+        BadFile{"short_face.ply", ply_ascii_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n3 0 1 2\n", {"line 13", "'face' element 0"}},
         // Not numbers.
         BadFile{"word.obj", "v 0 0 0\nv 1 zero 0\nv 0 1 0\nf 1 2 3\n", {"line 2", "'zero'"}},
         BadFile{"word_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 two 3\n", {"line 4", "'two'"}},
@@ -332,6 +341,10 @@ INSTANTIATE_TEST_SUITE_P(
                 {"'junk'", "no properties"}},
         BadFile{"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty flaot x\nend_header\n0\n",
                 {"line 4", "unknown PLY type 'flaot'"}},
+        // Types OpenMesh's binary reader misreads: zeros, garbage, or nothing.
+        BadFile{"int_coordinates.ply", typed_ply("int", "uchar", "int"), {"property 'x'", "coordinates", "not 'int'"}},
+        BadFile{"ushort_count.ply", typed_ply("float", "ushort", "int"), {"'vertex_indices'", "corner count", "not 'ushort'"}},
+        BadFile{"float_indices.ply", typed_ply("float", "uchar", "float"), {"'vertex_indices'", "corner indices", "not 'float'"}},
         // What a message echoes of the file is short and printable.
         BadFile{"long.obj", "v 0 0 " + std::string(100000, 'x') + "\n", {"line 1", "'xxxx", "...' (100000 bytes)"}},
         BadFile{"junk.off", std::string("\x7f" "ELF\x02\x01\x01\n", 8), {"line 1", "'\\x7fELF\\x02\\x01\\x01'"}},
@@ -355,6 +368,21 @@ INSTANTIATE_TEST_SUITE_P(
             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
         return name;
     });
+
+TEST_F(MeshIO, OpenMeshSaysNothingOnStderr) {
+    // A uchar normal makes OpenMesh's binary reader print "unsupported
+    // conversion type to float" straight to std::cerr (and misread the file).
+    const std::string body(3 * 13 + 13, '\0');
+    const std::string file = write_file(
+        "chatter.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                       "property float z\nproperty uchar nx\nelement face 1\nproperty list uchar int vertex_indices\n"
+                       "end_header\n" + body);
+    ::testing::internal::CaptureStderr();
+    read_error(file);
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+    std::cerr << "";  // std::cerr works again afterwards
+    EXPECT_TRUE(std::cerr.good());
+}
 
 TEST_F(MeshIO, MissingFileIsAnError) {
     const std::string e = read_error(path("nothing_here.ply"));

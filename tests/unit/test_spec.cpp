@@ -48,6 +48,17 @@ TEST(Spec, MalformedParametersAreRejected) {
     EXPECT_NE(error_of(""), "");
 }
 
+TEST(Spec, ErrorsQuoteAShortPrintableExcerptOfALongOrBinaryToken) {
+    const std::string long_token(100000, 'q');
+    for (const std::string& text : {long_token, "bvh:" + long_token + "=1", "bvh:split=" + long_token,
+                                    "bvh:" + long_token, "bvh:split=sah," + long_token + ","}) {
+        const std::string e = error_of(text);
+        EXPECT_NE(e.find("...' (100"), std::string::npos) << e.substr(0, 300);
+        EXPECT_LT(e.size(), 600u) << e.substr(0, 300);
+    }
+    EXPECT_NE(error_of("bvh:split=\x01\n").find("'\\x01\\x0a'"), std::string::npos) << error_of("bvh:split=\x01\n");
+}
+
 TEST(Spec, EveryRegisteredDefaultParses) {
     for (const AcceleratorInfo& info : accelerator_registry()) {
         const Spec spec = parse_spec(info.name);
