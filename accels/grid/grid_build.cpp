@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "accels/core/memory_budget.h"
 #include "accels/grid/grid_cells.h"
 #include "accels/grid/triangle_box_overlap.h"
 
@@ -16,7 +17,7 @@ std::vector<ParamInfo> grid_param_info() {
          "cells along the longest axis of the bounds (the other axes in proportion, rounded up), or auto: "
          "lambda * triangles cells in the bounds' volume (Cleary et al.)",
          {"auto"}, ParamInfo::Number::integer, 1, 4096},
-        {"lambda", "4", "cells per triangle for res=auto", {}, ParamInfo::Number::real, 0.001, 1000},
+        {"lambda", "4", "cells per triangle for res=auto (halved until the triangles make at most 16 references each on average)", {}, ParamInfo::Number::real, 0.001, 1000},
         {"insert", "sat",
          "sat = a triangle goes into the cells it overlaps (exact separating-axis test), bbox = into every cell "
          "its bounding box overlaps",
@@ -116,21 +117,37 @@ public:
         margin_ = std::ldexp(magnitude, -18) + std::ldexp(double(max_component(g.cell_size)), -16);
     }
 
-    /// Calls `f(cell)` once for every cell `tri` goes into.
-    template <class F>
-    void for_each_cell(const Triangle& tri, F&& f) const {
+    /// Cells first[a]..last[a] along each axis.
+    struct CellRange {
+        std::uint32_t first[3], last[3];
+
+        std::uint64_t cells() const {
+            return std::uint64_t(last[0] - first[0] + 1) * (last[1] - first[1] + 1) * (last[2] - first[2] + 1);
+        }
+        /// Axes along which the range is more than one cell thick.
+        int spanned() const { return (last[0] > first[0]) + (last[1] > first[1]) + (last[2] > first[2]); }
+    };
+
+    /// The cells `tri`'s bounding box (enlarged by the margin) overlaps:
+    /// every one of them with insert=bbox, the candidates with insert=sat.
+    CellRange range(const Triangle& tri) const {
         const AABB tb = tri.bounds();
         CellRange range;
-        int spanned = 0;  // axes along which the triangle covers several cells
         for (int a = 0; a < 3; ++a) {
             range.first[a] = cell_of(tb.lo[a] - margin_, a);
             range.last[a] = cell_of(tb.hi[a] + margin_, a);
-            spanned += range.last[a] > range.first[a];
         }
+        return range;
+    }
+
+    /// Calls `f(cell)` once for every cell `tri` goes into.
+    template <class F>
+    void for_each_cell(const Triangle& tri, F&& f) const {
+        const CellRange range = this->range(tri);
         // When the range is one cell thick along two axes, the (connected)
         // triangle meets every cell of the remaining column: the exact test
         // would accept them all.
-        if (insert_ == GridInsert::sat && spanned >= 2) {
+        if (insert_ == GridInsert::sat && range.spanned() >= 2) {
             visit_overlapped(Vec3d(tri.p0), Vec3d(tri.p1), Vec3d(tri.p2), range, f);
             return;
         }
@@ -140,11 +157,6 @@ public:
     }
 
 private:
-    /// Cells first[a]..last[a] along each axis.
-    struct CellRange {
-        std::uint32_t first[3], last[3];
-    };
-
     /// The cells of `range` the triangle overlaps, by halving the range
     /// along its longest axis and dropping a half the triangle misses. A long thin triangle's bounding box holds far more
     /// cells than it meets; testing each of them made the build quadratic.
@@ -200,13 +212,19 @@ private:
 
 }  // namespace
 
-// The cells a triangle meets, projected onto an axis plane, cover its
-// projection there, so it meets at least (projected area) / (cell face area)
-// of them.
-double least_grid_references(const Mesh& mesh, const std::vector<std::uint32_t>& ids, const GridLayout& g) {
+double least_grid_references(const Mesh& mesh, const std::vector<std::uint32_t>& ids, const GridLayout& g,
+                              GridInsert insert) {
+    const CellAssigner assign(g, insert);
     double total = 0;
     for (std::uint32_t id : ids) {
         const Triangle tri = mesh.triangle(id);
+        if (insert == GridInsert::bbox) {
+            total += double(assign.range(tri).cells());
+            continue;
+        }
+        // The cells a triangle meets, projected onto an axis plane, cover
+        // its projection there, so it meets at least (projected area) /
+        // (cell face area) of them.
         const Vec3d normal = cross(Vec3d(tri.p1) - Vec3d(tri.p0), Vec3d(tri.p2) - Vec3d(tri.p0));
         double least = 1;
         for (int a = 0; a < 3; ++a) {  // the plane normal to axis a
@@ -226,6 +244,17 @@ GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
     AABB bounds;
     for (std::uint32_t id : ids) bounds.extend(mesh.triangle(id).bounds());
     g.layout = grid_layout(bounds, ids.size(), params);
+    double least = least_grid_references(mesh, ids, g.layout, params.insert);
+    // Cleary's rule assumes triangles spread over the bounds; coincident or
+    // large ones would each meet a share of all lambda * triangles cells, a
+    // quadratic build. Halving lambda until they do not costs a pass over
+    // the triangles each time, and leaves other meshes' grids as they were.
+    const double auto_budget = max_auto_references_per_triangle * double(std::max<std::size_t>(ids.size(), 1));
+    for (GridParams coarser = params; params.res == 0 && least > auto_budget && g.layout.cell_count() > 1;) {
+        coarser.lambda /= 2;
+        g.layout = grid_layout(bounds, ids.size(), coarser);
+        least = least_grid_references(mesh, ids, g.layout, params.insert);
+    }
     const CellAssigner assign(g.layout, params.insert);
 
     const std::size_t cells = std::size_t(g.layout.cell_count());
@@ -234,7 +263,7 @@ GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
                          std::to_string(ids.size()) + " triangles in " + std::to_string(cells) +
                          " cells); use a smaller 'res' or 'lambda', or another structure");
     };
-    if (least_grid_references(mesh, ids, g.layout) > double(max_grid_references)) throw too_many();
+    if (least > double(max_grid_references)) throw too_many();
 
     // Pass 1: count the references of each cell.
     g.offsets.assign(cells + 1, 0);
@@ -252,6 +281,10 @@ GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
     // Pass 2: fill each cell from its end, triangles in reverse order, so that
     // offsets[c] ends at the start of cell c and every cell lists its
     // triangles in mesh order (no cursor array needed).
+    if (auto shortfall = memory_shortfall(total * (sizeof(std::uint32_t) + sizeof(Triangle))))
+        throw SpecError("grid: " + std::to_string(total) + " triangle references (" + std::to_string(ids.size()) +
+                        " triangles in " + std::to_string(cells) + " cells) " + *shortfall +
+                        "; use a smaller 'res' or 'lambda', or another structure");
     g.prims.resize(total);
     g.tris.resize(total);
     for (auto it = ids.rbegin(); it != ids.rend(); ++it) {

@@ -64,11 +64,17 @@ struct GridLayout {
 /// SpecError when the grid would exceed `max_grid_cells`.
 GridLayout grid_layout(const AABB& bounds, std::size_t triangles, const GridParams& params);
 
-/// A lower bound on the references triangles `ids` make in `layout`, found
-/// without visiting a cell (from each triangle's projected areas), so that
-/// coincident or large triangles in fine cells, which would take minutes to
-/// count, are refused at once.
-double least_grid_references(const Mesh& mesh, const std::vector<std::uint32_t>& ids, const GridLayout& layout);
+/// With res=auto, the most references a triangle may make on average: where
+/// more would, the grid has fewer cells (see build_grid_cells).
+inline constexpr double max_auto_references_per_triangle = 16;
+
+/// The references triangles `ids` make in `layout`, found without visiting a
+/// cell: with insert=bbox exactly (each triangle's cell range), with sat a
+/// lower bound (a triangle meets at least its projected area over a cell
+/// face's area of cells). So coincident or large triangles in fine cells,
+/// which would take minutes to count, are refused or coarsened at once.
+double least_grid_references(const Mesh& mesh, const std::vector<std::uint32_t>& ids, const GridLayout& layout,
+                             GridInsert insert);
 
 struct GridCells {
     GridLayout layout;
@@ -83,8 +89,10 @@ struct GridCells {
 };
 
 /// Builds the cells over the hittable triangles of `mesh` (degenerate ones
-/// are counted and left out). Throws SpecError for a grid that exceeds the
-/// cell limit or more references than 32-bit offsets can address.
+/// are counted and left out). With res=auto, halves lambda until the
+/// triangles make at most max_auto_references_per_triangle references each
+/// on average. Throws SpecError for a grid that exceeds the cell or the
+/// reference limit, or whose references the memory available cannot hold.
 GridCells build_grid_cells(const Mesh& mesh, const GridParams& params);
 
 }  // namespace raybench

@@ -20,12 +20,15 @@ struct GeneratorError : std::runtime_error {
 /// 32-bit; it also keeps a typo from exhausting memory.
 inline constexpr std::size_t max_tris = 100'000'000;
 
-/// What a generator is called with: the target triangle count, the seed and
-/// every parameter (defaults filled in, ranges checked).
+/// What a generator is called with: the target triangle count, the seed,
+/// every parameter (defaults filled in, ranges checked) and the most
+/// triangles it may make, which a shape that only comes in certain sizes
+/// must not round past.
 struct GeneratorRequest {
     std::size_t tris;
     std::uint64_t seed;
     std::map<std::string, double> params;
+    std::size_t most = max_tris;
 };
 
 struct GeneratorInfo {

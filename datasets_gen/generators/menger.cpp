@@ -42,8 +42,9 @@ double triangles_of(int level, const std::array<std::size_t, 3>& n) {
 }
 
 /// The subdivisions (n0 <= n1 <= n2) whose count is closest to `tris` at this
-/// level; among counts within 2%, the one with the squarest quads.
-Plan best_subdivisions(int level, double tris) {
+/// level, and at most `most`; among counts within 2%, the one with the
+/// squarest quads.
+Plan best_subdivisions(int level, double tris, double most) {
     Plan best{level, {1, 1, 1}, triangles_of(level, {1, 1, 1})};
     std::tuple<double, double> best_rank{INFINITY, INFINITY};
     const auto target = tris / (2 * exposed_faces(level) / 3);  // n0 n1 + n1 n2 + n0 n2
@@ -56,6 +57,7 @@ Plan best_subdivisions(int level, double tris) {
                 if (n2 > 4 * n0) continue;
                 const std::array<std::size_t, 3> n{n0, n1, n2};
                 const double count = triangles_of(level, n), error = std::abs(count - tris);
+                if (count > most) continue;
                 const std::tuple<double, double> rank{error <= 0.02 * tris ? 0.0 : error, double(n2) / double(n0)};
                 if (rank < best_rank) {
                     best = {level, n, count};
@@ -66,11 +68,13 @@ Plan best_subdivisions(int level, double tris) {
     return best;
 }
 
-/// The deepest level that can land within 5% of the count, else the closest.
-Plan plan_for(std::size_t tris) {
-    Plan chosen = best_subdivisions(0, double(tris));
+/// The deepest level that can land within 5% of the count, else the closest,
+/// never more than `most` triangles where any plan has so few.
+Plan plan_for(std::size_t tris, std::size_t most) {
+    Plan chosen = best_subdivisions(0, double(tris), double(most));
     for (int level = 1; 2 * exposed_faces(level) <= 1.05 * double(tris); ++level) {
-        const Plan p = best_subdivisions(level, double(tris));
+        const Plan p = best_subdivisions(level, double(tris), double(most));
+        if (p.triangles > double(most)) continue;  // no subdivision at this level is small enough
         if (std::abs(p.triangles - double(tris)) <= 0.05 * double(tris) ||
             std::abs(p.triangles - double(tris)) < std::abs(chosen.triangles - double(tris)))
             chosen = p;
@@ -79,7 +83,7 @@ Plan plan_for(std::size_t tris) {
 }
 
 Shape make_menger(const GeneratorRequest& request) {
-    const Plan plan = plan_for(request.tris);
+    const Plan plan = plan_for(request.tris, request.most);
     std::size_t cells = 1;
     for (int l = 0; l < plan.level; ++l) cells *= 3;
     // The geometry is fixed; the seed picks each quad's diagonal, so seeds

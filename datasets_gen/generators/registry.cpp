@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <utility>
 
+#include "accels/core/memory_budget.h"
 #include "datasets_gen/generators/generator.h"
 #include "datasets_gen/generators/shape.h"
-#include "datasets_gen/memory_budget.h"
 #include "datasets_gen/random.h"
 
 namespace raybench {
@@ -62,6 +62,7 @@ Mesh make_with_common(const ShapeGenerator& generator, const GeneratorRequest& r
     const auto degenerate = std::size_t(std::llround(request.params.at("degenerate") * double(request.tris)));
     GeneratorRequest shape_request = request;
     shape_request.tris = std::max<std::size_t>(request.tris - degenerate, 1);
+    shape_request.most = request.most - std::min(degenerate, request.most);
     Shape shape = generator.make(shape_request);
     if (degenerate == request.tris) shape.triangles.clear();  // degenerate=1: only the shape's vertices remain
 
@@ -121,7 +122,12 @@ Mesh generate(const std::string& name, std::size_t tris, std::uint64_t seed,
     for (const auto& [key, value] :
          resolve_params<GeneratorError>("generator '" + name + "'", info.params, ParamValues(set.begin(), set.end())))
         request.params[key] = std::stod(value);  // checked: a finite number in range
-    return info.make(request);
+    Mesh mesh = info.make(request);
+    // What DESIGN.md promises of every generator, whichever sizes it rounds to.
+    if (mesh.size() > request.most)
+        throw GeneratorError("generator '" + name + "': --tris " + std::to_string(tris) + " makes " +
+                             std::to_string(mesh.size()) + " triangles, more than " + std::to_string(request.most));
+    return mesh;
 }
 
 }  // namespace raybench

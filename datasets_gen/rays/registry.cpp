@@ -1,7 +1,7 @@
 // The ray-kind registry and the checks every kind shares.
 #include "datasets_gen/rays/kinds.h"
 
-#include "datasets_gen/memory_budget.h"
+#include "accels/core/memory_budget.h"
 
 namespace raybench {
 

@@ -13,8 +13,8 @@
 #include <set>
 #include <utility>
 
+#include "accels/core/memory_budget.h"
 #include "datasets_gen/generators/generator.h"
-#include "datasets_gen/memory_budget.h"
 #include "datasets_gen/rays/ray_kinds.h"
 
 namespace raybench {
@@ -44,6 +44,17 @@ TEST(Generators, ReachTheRequestedCountWithinTenPercent) {
             EXPECT_NEAR(double(mesh.size()), double(tris), 0.1 * double(tris)) << name << " --tris " << tris;
             EXPECT_EQ(mesh.degenerate_count(), 0u) << name << " --tris " << tris;
         }
+}
+
+TEST(Generators, ASpongeNeverRoundsPastTheMostItMayMake) {
+    // --tris 100000000 made 104,497,152 triangles, over the cap: at 1000 the
+    // closest sponge is likewise just over.
+    const GeneratorInfo& menger = generator_info("menger");
+    const std::map<std::string, double> common{{"scale", 1}, {"offset", 0}, {"degenerate", 0}};
+    EXPECT_GT(menger.make({1000, 1, common}).size(), 1000u);
+    const Mesh capped = menger.make({1000, 1, common, 1000});
+    EXPECT_LE(capped.size(), 1000u);
+    EXPECT_GE(capped.size(), 950u);
 }
 
 TEST(MemoryBudget, RefusesWhatTheMachineCannotHoldAndSaysHowMuch) {

@@ -283,14 +283,19 @@ TEST(GridCells, LongThinTrianglesAcrossManyCellsAreInExactlyTheirCells) {
     }
 }
 
-TEST(GridCells, TheLeastReferencesBoundNeverExceedsTheCount) {
+TEST(GridCells, TheLeastReferencesBoundNeverExceedsTheCountAndIsItForBbox) {
     for (const char* name : {"sphere", "soup", "slivers", "fan", "terrain"}) {
         const Mesh mesh = generate(name, 300, 4, {});
         for (int res : {3, 17, 40}) {
-            const GridCells cells = build_grid_cells(mesh, GridParams{.res = res});
-            const double least = least_grid_references(mesh, mesh.hittable_triangles(), cells.layout);
-            EXPECT_LE(least, double(cells.prims.size())) << name << " res=" << res;
-            EXPECT_GE(least, double(mesh.hittable_triangles().size())) << name;  // at least one cell each
+            for (const GridInsert insert : {GridInsert::sat, GridInsert::bbox}) {
+                const GridCells cells = build_grid_cells(mesh, GridParams{.res = res, .insert = insert});
+                const double least = least_grid_references(mesh, mesh.hittable_triangles(), cells.layout, insert);
+                if (insert == GridInsert::bbox) {
+                    EXPECT_EQ(least, double(cells.prims.size())) << name << " res=" << res;
+                }
+                EXPECT_LE(least, double(cells.prims.size())) << name << " res=" << res;
+                EXPECT_GE(least, double(mesh.hittable_triangles().size())) << name;  // at least one cell each
+            }
         }
     }
 }
@@ -310,11 +315,33 @@ TEST(GridCells, MoreReferencesThanTheLimitIsAClearSpecError) {
     // Coincident triangles in fine cells: references grow as triangles x
     // cells. Their area alone shows it, before any cell is visited.
     const Mesh coincident({{0, 0, 0}, {1, 0, 0}, {0, 1, 0.3f}}, std::vector<TriangleIndices>(200000, {0, 1, 2}));
-    expect_too_many_references(coincident, GridParams{.res = 0});
+    expect_too_many_references(coincident, GridParams{.res = 256});
     // Slivers along the diagonal have almost no area, but with insert=bbox
-    // each goes into all 256^3 cells of its box: the count stops at the ninth.
+    // each goes into all 256^3 cells of its box: their boxes alone show it.
     const Mesh slivers({{0, 0, 0}, {1, 1, 1}, {1, 1, 0.999f}}, std::vector<TriangleIndices>(1000, {0, 1, 2}));
     expect_too_many_references(slivers, GridParams{.res = 256, .insert = GridInsert::bbox});
+}
+
+TEST(GridCells, AutoResolutionCoarsensForCoincidentTrianglesInsteadOfGrowingQuadratically) {
+    // Cleary's rule gives 4 cells a triangle: each of these would meet half
+    // of them, triangles^2 * 2 references.
+    const std::size_t n = 20000;
+    const Mesh coincident({{0, 0, 0}, {1, 0, 0}, {0, 1, 0.3f}}, std::vector<TriangleIndices>(n, {0, 1, 2}));
+    for (const GridInsert insert : {GridInsert::sat, GridInsert::bbox}) {
+        const GridCells cells = build_grid_cells(coincident, GridParams{.res = 0, .insert = insert});
+        // The budget bounds the projected-area estimate, which leaves out the
+        // cells the edges cross: within twice of it, not 2n^2.
+        EXPECT_LE(double(cells.prims.size()), 2 * max_auto_references_per_triangle * double(n));
+        EXPECT_GE(cells.prims.size(), n);
+        Grid<MollerTrumboreFloat> grid(coincident, GridParams{.res = 0, .insert = insert});
+        NoCounter none;
+        const Hit hit = grid.closest(Ray{{0.2f, 0.2f, 1}, {0, 0, -1}}, none);
+        EXPECT_EQ(hit.prim, 0);  // the first of the coincident triangles
+    }
+    // A mesh whose triangles spread out keeps Cleary's cells.
+    const Mesh sphere = generate("sphere", 2000, 1, {});
+    EXPECT_EQ(build_grid_cells(sphere, GridParams{}).layout.cell_count(),
+              grid_layout(sphere.bounds(), sphere.size(), GridParams{}).cell_count());
 }
 
 TEST(GridCells, SatNeverHoldsMoreReferencesThanBbox) {
