@@ -25,9 +25,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "accels/core/memory_budget.h"
 #include "datasets_gen/atomic_file.h"
 #include "datasets_gen/generators/generator.h"
-#include "datasets_gen/memory_budget.h"
 #include "datasets_gen/mesh_io.h"
 #include "datasets_gen/rays/ray_kinds.h"
 #include "datasets_gen/scene_cache.h"
