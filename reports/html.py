@@ -52,6 +52,7 @@ def _context_value(key, value):
 
 
 def context_table(results):
+    """A column per result file, and the run it is of where a report overlays several."""
     rows = []
     for key, title in CONTEXT_KEYS:
         values = [r.context.get(key) for r in results]
@@ -59,6 +60,8 @@ def context_table(results):
             rows.append(f"<tr><th>{e(title)}</th>" + "".join(
                 f"<td>{e(_context_value(key, v)) if v is not None else ''}</td>" for v in values) + "</tr>")
     head = "<tr><th>result file</th>" + "".join(f"<td>{e(os.path.basename(r.path))}</td>" for r in results) + "</tr>"
+    if any(r.run for r in results):
+        head += "<tr><th>run (in the plots and table)</th>" + "".join(f"<td>{e(r.run)}</td>" for r in results) + "</tr>"
     return f"<table class=\"context\">{head}{''.join(rows)}</table>"
 
 
@@ -81,7 +84,8 @@ def _noisy(cv_percent):
 
 
 BENCHMARK_COLUMNS = [
-    ("scene", TEXT), ("triangles", COUNT), ("ray kind", TEXT), ("spec", TEXT), ("query", TEXT), ("threads", COUNT),
+    ("scene", TEXT), ("triangles", COUNT), ("rays", COUNT), ("ray kind", TEXT), ("spec", TEXT), ("query", TEXT),
+    ("threads", COUNT),
     ("median time of a pass over all rays (ms)", NUMBER), ("repetitions", COUNT), ("CV (%)", "{:.1f}", _noisy),
     ("Mrays/s", NUMBER),
     ("build (s)", NUMBER), ("memory (MiB)", NUMBER), ("bytes/triangle", NUMBER), ("nodes/ray", NUMBER),
@@ -99,7 +103,8 @@ TABLE_CAPTION = (
 
 def benchmark_row(b):
     mem, rate = b.counter("memory_bytes"), b.counter("rays_per_second")
-    return [b.scene, b.triangles, b.rays, b.spec, b.query, b.threads, b.median_ms, len(b.real_time_ms), time_cv(b),
+    return [b.scene, b.triangles, b.counter("rays"), b.rays, b.spec, b.query, b.threads, b.median_ms,
+            len(b.real_time_ms), time_cv(b),
             None if rate is None else rate / 1e6, b.counter("build_seconds"), None if mem is None else mem / 2**20,
             b.counter("bytes_per_triangle"), b.counter("nodes_per_ray"), b.counter("tris_per_ray"),
             b.counter("sah_cost"), b.error_rate, b.counter("max_rel_t_error"), b.counter("p99_rel_t_error")]
@@ -204,8 +209,14 @@ class Selection:
         return ", ".join(parts)
 
 
+OVERLAY = ("Each run's line of a spec has the spec's colour, line style and marker; the markers' fill tells the "
+           "runs apart (in this order: filled, hollow, half-filled), lines without markers are thinner for later "
+           "runs, and the speed-accuracy front has a panel per run. Ratios are to the same run's baseline.")
+
+
 def index_page(results, benchmarks, sections, palette, has_history, has_stability=False, verdict="",
                selection=Selection()):
+    runs = list(dict.fromkeys(r.run for r in results if r.run))  # overlaid runs (load_all); none for one run
     nav = "".join(f"<a href=\"#{sid}\">{e(title)}</a>" for sid, title, _ in sections)
     nav += "<a href=\"#benchmarks\">All benchmarks</a>"
     if has_history:
@@ -217,6 +228,7 @@ def index_page(results, benchmarks, sections, palette, has_history, has_stabilit
         f"<p>{len(benchmarks)} benchmarks from {len(results)} result file{'s' if len(results) != 1 else ''}"
         f"{f', those {e(str(selection))} keeps' if str(selection) else ''}. "
         f"Colours: {family_key(palette, {b.family for b in benchmarks})}</p>",
+        *([f"<p>{len(runs)} runs overlaid: {e(', '.join(runs))}. {e(OVERLAY)}</p>"] if len(runs) > 1 else []),
         f"<nav>{nav}</nav>",
         verdict,
         "<h2 id=\"context\">Run context</h2>", context_table(results),
@@ -224,7 +236,8 @@ def index_page(results, benchmarks, sections, palette, has_history, has_stabilit
     for sid, title, content in sections:
         body += [f"<h2 id=\"{sid}\">{e(title)}</h2>", content]
     body += ["<h2 id=\"benchmarks\">All benchmarks</h2>", f"<p class=\"caption\">{e(TABLE_CAPTION)}</p>",
-             sortable_table(BENCHMARK_COLUMNS, [benchmark_row(b) for b in benchmarks], "all-benchmarks")]
+             sortable_table([("run", TEXT)] * bool(runs) + BENCHMARK_COLUMNS,
+                            [[b.run] * bool(runs) + benchmark_row(b) for b in benchmarks], "all-benchmarks")]
     return page("raybench report", "\n".join(body))
 
 
@@ -243,7 +256,7 @@ def replace_dir(built: Path, out: Path):
 # wall time's median, quartiles and CV over the repetitions, the error rate
 # and the median of every counter not already among those (blank where not
 # written).
-IDENTITY = ("file", "benchmark", "scene", "triangles", "ray_kind", "spec", "canonical_spec", "family", "query",
+IDENTITY = ("file", "run", "benchmark", "scene", "triangles", "ray_kind", "spec", "canonical_spec", "family", "query",
             "threads", "repetitions")
 CSV_COUNTERS = tuple(c for c in COUNTERS if c not in IDENTITY)
 CSV_COLUMNS = (*IDENTITY, "median_ms", "q1_ms", "q3_ms", "cv_percent", "error_rate", *CSV_COUNTERS)
@@ -256,7 +269,7 @@ def write_csv(benchmarks, folder: Path):
     out.writerow(CSV_COLUMNS)
     for b in benchmarks:
         q1, q3 = quartiles(b.real_time_ms) or (b.median_ms, b.median_ms)
-        out.writerow([os.path.basename(b.source), b.name, b.scene, int(b.triangles), b.rays, b.spec, b.label,
+        out.writerow([os.path.basename(b.source), b.run, b.name, b.scene, int(b.triangles), b.rays, b.spec, b.label,
                       b.family, b.query, b.threads, len(b.real_time_ms), repr(b.median_ms), repr(q1), repr(q3),
                       *("" if v is None else repr(v) for v in (time_cv(b), b.error_rate,
                                                                *map(b.counter, CSV_COUNTERS)))])

@@ -14,7 +14,7 @@ import os
 import secrets
 import statistics
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 from typing import Iterable, Mapping
@@ -376,6 +376,7 @@ class Benchmark:
     source: str = ""
     repetition_counters: tuple[dict, ...] = field(default=(), hash=False)  # the counters of each repetition
     accelerator: Accelerator | None = field(default=None, hash=False, compare=False)  # None: derived
+    run: str = ""  # the run's label when a report overlays several runs (load_all); "" for one run
 
     @cached_property
     def parsed(self) -> Name | None:
@@ -406,6 +407,12 @@ class Benchmark:
     def spec(self) -> str:
         """The spec as the sweep wrote it (short); `label` is the canonical one."""
         return self.parsed.spec
+
+    @property
+    def series(self) -> str:
+        """What a plot draws as one line: the spec, and of which run when a
+        report overlays several (`spec [run]`)."""
+        return f"{self.spec} [{self.run}]" if self.run else self.spec
 
     @property
     def query(self) -> str:
@@ -470,6 +477,7 @@ class Results:
     context: dict
     benchmarks: list[Benchmark]
     catalogue: Catalogue = field(default_factory=lambda: Catalogue(LEGACY_FAMILIES))
+    run: str = ""  # the label of the run it is (part) of, where a report overlays several (load_all)
 
 
 def _fail(path, message):
@@ -555,9 +563,9 @@ def results_from(data: Mapping, path: str, warn=lambda m: print(m, file=sys.stde
 
 
 def check_disjoint(files: Iterable[tuple[str, Iterable[str]]]) -> None:
-    """Result files joined (merged, or read into one report) must not share a
-    benchmark: each of a sweep's shards runs its own. files: (path, benchmark
-    names) in order; ResultsError names the first benchmark seen twice."""
+    """Result files joined (merged) must not share a benchmark: each of a
+    sweep's shards runs its own. files: (path, benchmark names) in order;
+    ResultsError names the first benchmark seen twice."""
     seen: dict[str, str] = {}
     for path, names in files:
         names = set(names)
@@ -567,18 +575,56 @@ def check_disjoint(files: Iterable[tuple[str, Iterable[str]]]) -> None:
         seen.update(dict.fromkeys(names, path))
 
 
+def group_runs(runs: list[Results]) -> list[list[Results]]:
+    """The files as runs: each file joins the first run it shares no
+    benchmark with (the shards of a sweep make one run), else starts the
+    next; files in order."""
+    groups: list[tuple[list[Results], set[str]]] = []
+    for r in runs:
+        names = {b.name for b in r.benchmarks}
+        group = next((g for g in groups if not names & g[1]), None)
+        if group is None:
+            groups.append(group := ([], set()))
+        group[0].append(r)
+        group[1].update(names)
+    return [files for files, _ in groups]
+
+
+def run_labels(groups: list[list[Results]]) -> list[str]:
+    """A short label per run: its first file's name without `.json`; where
+    two runs' names are the same, the compiled commit, then the date, then
+    the run's place, until they differ."""
+    def label(files, how):
+        first = files[0]
+        name = Path(first.path).name.removesuffix(".json") + ("+" if len(files) > 1 else "")
+        parts = [name, compiled_commit(first.context)[:8], str(first.context.get("date", ""))[:16]]
+        return " ".join(parts[:how + 1]) if how < 3 else f"{name} #{groups.index(files) + 1}"
+
+    for how in range(4):
+        labels = [label(files, how) for files in groups]
+        if len(set(labels)) == len(labels):
+            return labels
+    return labels
+
+
 def load_all(paths, warn=lambda m: print(m, file=sys.stderr)) -> tuple[list[Results], list[Benchmark]]:
-    """Several files (e.g. shards) as one list of raybench benchmarks; a
-    benchmark in two files is an error (check_disjoint)."""
+    """Several files as one list of raybench benchmarks. Files that share
+    no benchmark (a sweep's shards) are one run; a file that repeats a
+    benchmark of every run so far is another run (group_runs), which a
+    report overlays: then each benchmark carries its run's label (`run`)."""
     runs = [load_results(p, warn) for p in paths]
-    check_disjoint((r.path, (b.name for b in r.benchmarks)) for r in runs)
+    groups = group_runs(runs)
+    if len(groups) > 1:
+        for files, label in zip(groups, run_labels(groups)):
+            for r in files:
+                r.run = label
     benchmarks = []
     for r in runs:
         for b in r.benchmarks:
             if not b.is_raybench:
                 warn(f"{r.path}: '{b.name}' is not named scene/tris/rays/spec/query/threads; left out of the report")
                 continue
-            benchmarks.append(b)
+            benchmarks.append(replace(b, run=r.run) if r.run else b)
     return runs, benchmarks
 
 

@@ -1,7 +1,8 @@
 """One colour per structure family, the same in every plot of a report:
 the family's index in the registry's order (the results' `raybench` block,
 model.Catalogue) picks it, so the colours never depend on family names.
-Variants of a family differ by line style and marker."""
+Variants of a family differ by line style and marker; the runs a report
+overlays, by the markers' fill (filled, hollow, half-filled)."""
 
 from __future__ import annotations
 
@@ -15,15 +16,20 @@ COLORS = ["#7f7f7f", "#2ca02c", "#ff7f0e", "#1f77b4", "#d62728", "#9467bd", "#8c
           "#17becf"]
 LINESTYLES = ["-", "--", ":", "-."]
 MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*", "<", ">"]
+RUN_FILLS = ["full", "none", "left", "bottom", "right", "top"]  # the first run's markers filled, the next hollow...
 
 
 class Palette:
     """Styles for a report's specs, fixed once for all its plots so that a
     spec looks the same everywhere. families: the registry's order (a family
-    not in it comes after, by name); spec_families: each spec's family."""
+    not in it comes after, by name); spec_families: each spec's family;
+    series: each overlaid run's line, by its label (Benchmark.series), as
+    (spec, run index)."""
 
-    def __init__(self, families: Iterable[str], spec_families: Mapping[str, str]):
+    def __init__(self, families: Iterable[str], spec_families: Mapping[str, str],
+                 series: Mapping[str, tuple[str, int]] = {}):
         families = tuple(families)
+        self._series = dict(series)
         self.families = families + tuple(sorted(set(spec_families.values()) - set(families)))
         self._spec_families = dict(spec_families)
         self._styles = {}
@@ -39,7 +45,9 @@ class Palette:
 
     @staticmethod
     def of(benchmarks, families: Iterable[str]) -> Palette:
-        return Palette(families, {b.spec: b.family for b in benchmarks})
+        runs = list(dict.fromkeys(b.run for b in benchmarks))
+        return Palette(families, {b.spec: b.family for b in benchmarks},
+                       {b.series: (b.spec, runs.index(b.run)) for b in benchmarks if b.run})
 
     def ordered(self, labels: Iterable[str]) -> list[str]:
         """Labels in the one legend order of every plot: specs by their
@@ -48,13 +56,22 @@ class Palette:
         labels = list(labels)
         families = {f: i for i, f in enumerate(self.families)}
         rank = {spec: (families[f], i) for i, (spec, f) in enumerate(self._spec_families.items())}
-        return sorted(labels, key=lambda l: rank.get(l, (len(families), labels.index(l))))
+
+        def key(label):
+            spec, run = self._series.get(label, (label, 0))
+            return (*rank.get(spec, (len(families), labels.index(label))), run)
+
+        return sorted(labels, key=key)
 
     def color(self, family: str) -> str:
         i = self.families.index(family) if family in self.families else len(self.families)
         return COLORS[i % len(COLORS)]
 
-    def __call__(self, spec: str) -> dict:
-        """A spec the palette was not made with gets the colour after every family's."""
-        return self._styles.get(spec, {"color": self.color(self._spec_families.get(spec, "")), "linestyle": "-",
-                                       "marker": "o"})
+    def __call__(self, label: str) -> dict:
+        """The style of a spec, or of an overlaid run's line (its spec's,
+        with that run's fill). A spec the palette was not made with gets the
+        colour after every family's."""
+        spec, run = self._series.get(label, (label, 0))
+        style = self._styles.get(spec, {"color": self.color(self._spec_families.get(spec, "")), "linestyle": "-",
+                                        "marker": "o"})
+        return {**style, "fillstyle": RUN_FILLS[run % len(RUN_FILLS)]} if run else style

@@ -57,10 +57,11 @@ ALL = [
          "structure's own repetitions, over the baseline's median.",
          f"a sweep that includes {BASELINE} (scripts/sweeps/quick.toml, nightly.toml, full.toml)"),
     Plot("build_time", "Build time", build.build_time,
-         "Build time against triangle count (log-log); the legend gives the exponent k of N^k: the slope through "
-         f"two sizes, or the least-squares slope over more. {SMALL_MULTIPLES} No spread: a result keeps only the "
-         "median of its builds (build_repetitions), not each build.",
-         "any sweep; the exponent needs two or more sizes (scripts/sweeps/nightly.toml, full.toml)"),
+         "Build time against triangle count (log-log); where three or more sizes were measured, the legend gives "
+         "the least-squares exponent k of N^k and the range of sizes it is fitted over (two sizes would give a "
+         f"slope that nothing checks). {SMALL_MULTIPLES} No spread: a result keeps only the median of its builds "
+         "(build_repetitions), not each build.",
+         "any sweep; the exponent needs three or more sizes (scripts/sweeps/nightly.toml, full.toml)"),
     Plot("bytes_per_triangle", "Memory", memory.bytes_per_triangle,
          f"Bytes per triangle: the structure plus the triangles it keeps. {SMALL_MULTIPLES}",
          "any sweep, e.g. scripts/sweeps/quick.toml"),

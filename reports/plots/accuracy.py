@@ -9,7 +9,7 @@ import math
 
 from matplotlib.lines import Line2D
 
-from .panels import at_base_threads, at_largest_size, group_by, panel_title, panels, plot_with_spread, samples
+from .panels import at_base_threads, at_largest_size, group_by, mrays, panel_title, panels, plot_with_spread, ray_count
 
 # The full mesh is a circle; coarser meshes take these in order of ratio.
 RATIO_MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*"]
@@ -30,26 +30,33 @@ def _label(b):
     return b.spec if b.simplify == 1.0 else f"{b.spec} @{b.simplify:g}"
 
 
+def _key(b):
+    """A panel: a scene with its simplified meshes, its rays and query, and
+    its run where a report overlays several (side by side: the front is
+    each run's own, and fill marks it)."""
+    return (b.base_scene, b.rays, b.query, b.run)
+
+
 def speed_accuracy_front(benchmarks, palette):
     bs = [b for b in at_largest_size(at_base_threads(benchmarks))
           if b.error_rate is not None and b.counter("rays_per_second")]
-    groups = {k: g for k, g in group_by(bs, lambda b: (b.base_scene, b.rays, b.query)).items() if len(g) >= 2}
+    groups = {k: g for k, g in group_by(bs, _key).items() if len(g) >= 2}
     if not groups:
         return None
     ratios = sorted({b.simplify for b in bs}, reverse=True)
     marker = {r: RATIO_MARKERS[i % len(RATIO_MARKERS)] for i, r in enumerate(ratios)}
     fig, axes = panels(len(groups), ncols=2, width=6.5, height=4.8, legend_width=2.4)
-    for ax, ((scene, rays, query), g) in zip(axes, groups.items()):
-        front = pareto_front([(b.error_rate, b.counter("rays_per_second")) for b in g])
+    for ax, ((scene, rays, query, run), g) in zip(axes, groups.items()):
+        front = pareto_front([(b.error_rate, b.counter("rays_per_second") / 1e6) for b in g])
         for b in g:
             color = palette(b.spec)["color"]
-            point = (b.error_rate, b.counter("rays_per_second"))
+            point = (b.error_rate, b.counter("rays_per_second") / 1e6)
             on_front = point in front
             style = dict(color=color, marker=marker[b.simplify], linestyle="none", markersize=9,
                          markeredgecolor="black" if on_front else color,
                          markerfacecolor=color if on_front else "none", alpha=1.0 if on_front else DOMINATED_ALPHA,
                          zorder=3 if on_front else 2, capsize=0)  # caps would cross a hollow marker
-            plot_with_spread(ax, [b.error_rate], [samples(b, "rays_per_second")], _label(b), style)
+            plot_with_spread(ax, [b.error_rate], [mrays(b)], _label(b), style)
             if on_front:  # named left of the point in the front's right half, up and down by turns
                 i = front.index(point)
                 right_half = i >= len(front) / 2
@@ -69,12 +76,13 @@ def speed_accuracy_front(benchmarks, palette):
         # Beyond the last front point nothing is faster, at any larger error.
         ax.plot([front[-1][0], right], [front[-1][1]] * 2, color="black", linewidth=1.0, linestyle=":",
                 label="_front beyond", zorder=1)
-        speeds = [b.counter("rays_per_second") for b in g]
+        speeds = [b.counter("rays_per_second") / 1e6 for b in g]
         ax.set_yscale("log")
         ax.set_ylim(min(speeds) / 1.6, max(speeds) * 1.6)
         ax.set_xlabel("error rate (0: exact): wrong answers / rays; simplified mesh: or p99 hit distance / diagonal")
-        ax.set_ylabel("rays per second")
-        title = panel_title(scene, rays, query, f"{max(b.triangles for b in g):,.0f} triangles")
+        ax.set_ylabel("Mrays/s")
+        title = panel_title(scene, rays, query, f"{max(b.triangles for b in g):,.0f} triangles"
+                            + (f", run {run}" if run else ""), max(ray_count(b) for b in g))
         ax.set_title(title, fontsize="medium")
         ax.grid(True, which="both", alpha=0.3)
     families = [f for f in palette.families if any(b.family == f for b in bs)]

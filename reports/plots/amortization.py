@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from .panels import (at_base_threads, at_largest_size, by_spec, figure_legend, group_by, panel_title, quartiles,
-                     small_multiples)
+                     ray_count, small_multiples)
 
 RAYS = np.logspace(1, 9, 60)  # the N axis: ten rays to a billion
 
@@ -35,10 +35,10 @@ def _measured(benchmarks):
 
 def break_evens(g):
     """[(sah, cheapest, N)] of benchmarks g of one scene, rays and query:
-    each SAH build against its family's cheapest other build, where it pays
-    back within the plotted range of N."""
+    each SAH build against its family's cheapest other build of the same
+    run, where it pays back within the plotted range of N."""
     found = []
-    for fbs in group_by(g, lambda b: b.family).values():
+    for fbs in group_by(g, lambda b: (b.family, b.run)).values():
         cheaper = [b for b in fbs if not is_sah(b)]
         if not cheaper:
             continue
@@ -64,11 +64,14 @@ def total_time(benchmarks, palette):
     if not groups:
         return None
     sizes = {k: g[0].triangles for k, g in groups.items()}
-    fig, cells = small_multiples(groups, palette, lambda k: panel_title(*k, f"{sizes[k]:,.0f} triangles"),
+    fig, cells = small_multiples(groups, palette,
+                                 lambda k: panel_title(*k, f"{sizes[k]:,.0f} triangles", ray_count(groups[k][0])),
                                  width=4.8, height=3.8)
     for ax, _, g in cells:
         for spec, (b, *_) in by_spec(g, palette):
             style = dict(palette(spec), marker=None)
+            if style.pop("fillstyle", "full") != "full":  # no marker to fill: an overlaid later run's line is thinner
+                style["linewidth"] = 0.9
             ax.plot(RAYS, total_seconds(b, RAYS), label=spec, **style)
             spread = quartiles([ms / 1e3 / b.counter("rays") for ms in b.real_time_ms])
             if spread:  # the repetitions' inter-quartile range of the time per ray
@@ -78,8 +81,9 @@ def total_time(benchmarks, palette):
         notes = []
         for sah, cheapest, at in break_evens(g):
             ax.plot([at], [total_seconds(sah, at)], marker="X", markersize=14, markeredgecolor="black",
-                    color=palette(sah.spec)["color"], linestyle="none", label=f"_break-even {sah.spec}", zorder=5)
-            notes.append(f"{sah.spec} beats {cheapest.spec} after {at:.2g} rays")
+                    color=palette(sah.series)["color"], linestyle="none", label=f"_break-even {sah.series}",
+                    fillstyle=palette(sah.series).get("fillstyle", "full"), zorder=5)
+            notes.append(f"{sah.series} beats {cheapest.spec} after {at:.2g} rays")
         if notes:
             ax.text(0.02, 0.98, "break-even (crosses):\n" + "\n".join(notes), transform=ax.transAxes,
                     va="top", fontsize="x-small", bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "0.8"})

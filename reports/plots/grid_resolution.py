@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import statistics
 
-from .panels import at_base_threads, at_largest_size, group_by, one_query, panels, plot_with_spread, samples
+from .panels import at_base_threads, at_largest_size, group_by, mrays, one_query, panels, plot_with_spread, samples
 
 
 def _variant(b):
-    """What besides the resolution makes a grid (lambda only matters for auto)."""
-    return ",".join(f"{k}={v}" for k, v in sorted(b.params.items()) if k not in ("res", "lambda"))
+    """What besides the resolution makes a grid (lambda only matters for
+    auto), and its run where a report overlays several."""
+    params = ",".join(f"{k}={v}" for k, v in sorted(b.params.items()) if k not in ("res", "lambda"))
+    return f"{params} [{b.run}]" if b.run else params
 
 
 def grid_resolution(benchmarks, palette):
@@ -27,7 +29,7 @@ def grid_resolution(benchmarks, palette):
     for (scene, bs), (ax_s, ax_m) in zip(scenes.items(), zip(axes[::2], axes[1::2])):
         fixed = [b for b in bs if b.params.get("res") != "auto"]
         autos = [b for b in bs if b.params.get("res") == "auto"]
-        for ax, values, ylabel in ((ax_s, lambda b: samples(b, "rays_per_second"), "rays per second"),
+        for ax, values, ylabel in ((ax_s, mrays, "Mrays/s"),
                                    (ax_m, lambda b: [m / 2**20 for m in samples(b, "memory_bytes")], "memory (MiB)")):
             for i, (variant, vbs) in enumerate(group_by(fixed, _variant).items()):
                 vbs = sorted(vbs, key=lambda b: int(b.params["res"]))
@@ -36,7 +38,7 @@ def grid_resolution(benchmarks, palette):
                                  {"color": color, "marker": "o", "linestyle": ["-", "--", ":", "-."][i % 4]})
             for i, a in enumerate(autos):
                 ax.axhline(statistics.median(values(a)), color="black", linestyle=[":", "--", "-."][i % 3],
-                           linewidth=1.2, label=f"{a.spec} (λ={a.params.get('lambda')}, {_variant(a)})")
+                           linewidth=1.2, label=f"{a.series} (λ={a.params.get('lambda')}, {_variant(a)})")
             ax.set_xscale("log", base=2)
             resolutions = sorted({int(b.params["res"]) for b in fixed})
             ax.set_xticks(resolutions, [str(r) for r in resolutions])

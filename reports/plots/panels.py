@@ -22,8 +22,9 @@ def group_by(benchmarks, key):
 
 
 def by_spec(benchmarks, palette):
-    """[(spec, its benchmarks)] in the palette's legend order."""
-    groups = group_by(benchmarks, lambda b: b.spec)
+    """[(series, its benchmarks)] in the palette's legend order: a line per
+    spec, and per run where a report overlays several (Benchmark.series)."""
+    groups = group_by(benchmarks, lambda b: b.series)
     return [(spec, groups[spec]) for spec in palette.ordered(groups)]
 
 
@@ -55,10 +56,17 @@ def one_query(benchmarks):
     return [b for b in benchmarks if b.query == queries[b.scene]]
 
 
-def panel_title(scene, rays=None, query=None, extra=None):
+def ray_count(b) -> int:
+    """The rays of b's ray set, which a panel's title gives with their kind."""
+    return int(b.counter("rays") or 0)
+
+
+def panel_title(scene, rays=None, query=None, extra=None, count=None):
+    """`scene, 10,000 random rays, closest, extra`: rays is the ray kind,
+    count how many."""
     bits = [scene]
     if rays:
-        bits.append(f"{rays} rays")
+        bits.append(f"{count:,} {rays} rays" if count else f"{rays} rays")
     if query:
         bits.append(query)
     if extra:
@@ -101,6 +109,11 @@ def samples(b, key):
     """A counter's value in each repetition of b where it was written: what
     a point's median and spread are taken over."""
     return [r[key] for r in b.repetition_counters if key in r and math.isfinite(r[key])]
+
+
+def mrays(b):
+    """Each repetition's speed in Mrays/s, the unit of every rate plot."""
+    return [r / 1e6 for r in samples(b, "rays_per_second")]
 
 
 def quartiles(values):
@@ -193,15 +206,17 @@ def panel_margins(fig_width, fig_height, ncols, nrows, width, height, legend_wid
 def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=3.2):
     """A block of panels per group ({key: benchmarks}), one panel per family
     in the registry's order, MAX_COLUMNS to a row (a family with more than
-    MAX_LINES specs takes several panels), the same family in the same place
+    MAX_LINES lines, one per spec and overlaid run, takes several panels), the same family in the same place
     in every block; x and y shared within a block, so a block compares one
     group across families on one scale. A family a group
     lacks leaves its place blank. Returns the figure and [(axes, key,
     benchmarks)]."""
     places = []  # (family, its specs in this panel), the same for every group
+    runs = len({b.run for bs in groups.values() for b in bs})
+    per_panel = max(1, MAX_LINES // runs)  # each spec a line per overlaid run
     for family in palette.families:
         specs = palette.ordered({b.spec for bs in groups.values() for b in bs if b.family == family})
-        places += [(family, set(specs[i:i + MAX_LINES])) for i in range(0, len(specs), MAX_LINES)]
+        places += [(family, set(specs[i:i + per_panel])) for i in range(0, len(specs), per_panel)]
     ncols = min(len(places), MAX_COLUMNS)
     rows_per_group = math.ceil(len(places) / ncols)
     fig_width, fig_height = width * ncols + legend_width, height * rows_per_group * len(groups)

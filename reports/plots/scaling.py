@@ -4,8 +4,8 @@ inter-quartile range."""
 
 from __future__ import annotations
 
-from .panels import (at_largest_size, by_spec, figure_legend, group_by, panel_title, plot_with_spread, samples,
-                     small_multiples)
+from .panels import (at_largest_size, by_spec, figure_legend, group_by, mrays, panel_title, plot_with_spread,
+                     ray_count, small_multiples)
 
 
 def thread_scaling(benchmarks, palette):
@@ -15,15 +15,16 @@ def thread_scaling(benchmarks, palette):
     if not groups:
         return None
     sizes = {k: g[0].triangles for k, g in groups.items()}
-    fig, cells = small_multiples(groups, palette, lambda k: panel_title(*k, f"{sizes[k]:,.0f} triangles"))
+    fig, cells = small_multiples(groups, palette,
+                                 lambda k: panel_title(*k, f"{sizes[k]:,.0f} triangles", ray_count(groups[k][0])))
     for ax, _, g in cells:
         for spec, sbs in by_spec(g, palette):
             sbs = sorted(sbs, key=lambda b: b.threads)
-            plot_with_spread(ax, [b.threads for b in sbs], [samples(b, "rays_per_second") for b in sbs], spec,
+            plot_with_spread(ax, [b.threads for b in sbs], [mrays(b) for b in sbs], spec,
                              palette(spec))
         ax.set_yscale("log")
         ax.set_xlabel("threads")
-        ax.set_ylabel("rays per second")
+        ax.set_ylabel("Mrays/s")
         ax.xaxis.get_major_locator().set_params(integer=True)
     figure_legend(fig, [ax for ax, _, _ in cells], palette)
     return fig

@@ -165,24 +165,26 @@ def test_throughput_and_ratio_to_embree(figures, results_file):
             base = [e["rays_per_second"] for e in data["benchmarks"] if e.get("run_name") ==
                     f"sphere/{n}/random/embree:quality=medium/closest/1" and e["run_type"] == "iteration"]
             med = sorted(rps)[len(rps) // 2]
-            assert y == pytest.approx(med)
+            assert y == pytest.approx(med / 1e6)  # Mrays/s
             assert r == pytest.approx(med / sorted(base)[len(base) // 2])
 
 
 def test_build_exponent_in_legend(figures):
     fig = figures["build_time"]
     for label in lines(fig):
-        spec, k = re.fullmatch(r"(.*)  \(∝ N\^(-?[\d.]+), least squares over 3 sizes\)", label).groups()
+        spec, k, low, high = re.fullmatch(r"(.*)  \(∝ N\^(-?[\d.]+), fit over ([\d,]+)–([\d,]+) triangles\)",
+                                          label).groups()
+        assert (int(low.replace(",", "")) + 2, int(high.replace(",", "")) + 2) == (min(TRIS), max(TRIS))
         # 1e-6 N^k exactly, measured against the actual count N - 2: the slope is k within rounding.
         assert float(k) == pytest.approx(SPECS[spec][2], abs=0.011), label
 
 
-def test_an_exponent_through_two_sizes_says_so(tmp_path):
+def test_no_exponent_is_fitted_through_two_sizes(tmp_path):
     path = write(tmp_path / "two.json", make_results(reps=1, noise=0.0, tris=[1000, 100000], threads=(1,)))
     runs, bs = load_all([path])
     fig = next(p for p in plots.ALL if p.id == "build_time").make(bs, Palette.of(bs, runs[0].catalogue.families))
     labels = list(lines(fig))
-    assert labels and all(label.endswith(", through 2 sizes)") for label in labels), labels
+    assert labels and all("∝" not in label for label in labels), labels
 
 
 def test_kdtree_median_vs_mom(figures):

@@ -17,7 +17,7 @@ from matplotlib.colors import to_hex
 from test_reports import RAYS, REPO, chromium, make_results, reports_cli, write
 
 from reports import plots
-from reports.html import NOISY_CV, build_report
+from reports.html import NOISY_CV, build_report, index_page
 from reports.model import LEGACY_FAMILIES, load_all
 from reports.plots.accuracy import RATIO_MARKERS
 from reports.plots.panels import MAX_LINES, series
@@ -26,7 +26,8 @@ from reports.style import COLORS, Palette
 # Two families with a SAH build and a cheaper one (break-even), engines, a grid.
 SOME = ["grid:res=8", "grid:res=auto", "kdtree:split=median", "kdtree:split=sah", "bvh:split=median",
         "bvh:split=sah-binned", "embree:quality=medium", "embree:quality=low", "cgal"]
-TITLE = re.compile(r"(\w+): (\w+), (\w+) rays, (\w+), (.*)")  # family: scene, ray kind rays, query, extra
+# family: scene, ray count and kind, query, extra
+TITLE = re.compile(r"(\w+): (\w+), ([\d,]+) (\w+) rays, (\w+), (.*)")
 
 # Where the suite leaves the screenshots a person can look at (out/ is not tracked).
 SCREENSHOTS = REPO / "out" / "test-screenshots"
@@ -65,7 +66,8 @@ def panels_of(fig):
     """[(family, scene, ray kind, query, extra, panel series)] of the figure's visible panels."""
     out = []
     for panel in series(fig):
-        family, scene, rays, query, extra = TITLE.fullmatch(panel["title"]).groups()
+        family, scene, count, rays, query, extra = TITLE.fullmatch(panel["title"]).groups()
+        assert int(count.replace(",", "")) == RAYS  # the ray count with the ray kind
         out.append((family, scene, rays, query, extra, panel["series"]))
     return out
 
@@ -83,7 +85,7 @@ def test_error_bars_span_the_repetitions_interquartile_range(noisy, drawn):
                         n, threads = int(x) + 2, int(extra.split()[0])
                     rps = repetitions(data, f"{scene}/{n}/{rays}/{line['label']}/{query}/{threads}",
                                       "rays_per_second")
-                    scale = 1.0
+                    scale = 1e6  # Mrays/s
                     if plot == "throughput_ratio":
                         scale = statistics.median(repetitions(
                             data, f"{scene}/{n}/{rays}/embree:quality=medium/{query}/{threads}", "rays_per_second"))
@@ -435,3 +437,63 @@ def test_a_filter_that_keeps_nothing_is_an_error(tmp_path):
     r = reports_cli("build", path, "--out", tmp_path / "report", "--scene", "teapot", ok=False)
     assert r.returncode == 2 and "matches --scene teapot" in r.stderr
     assert not (tmp_path / "report").exists()
+
+
+def test_two_runs_overlay_with_each_run_labelled(tmp_path):
+    """The same sweep run twice, the second 25% slower: every benchmark is
+    drawn once per run, in its family's colour with the run's fill, and the
+    table has a row per run."""
+    specs = ["grid:res=8", "bvh:split=median", "bvh:split=sah-binned", "embree:quality=medium"]
+    first = make_results(reps=3, noise=0.05, specs=specs, tris=[1000, 10000], threads=(1,), queries=("closest",))
+    second = copy.deepcopy(first)
+    for e in second["benchmarks"]:
+        e["real_time"] *= 1.25
+        if "rays_per_second" in e:
+            e["rays_per_second"] /= 1.25
+    second["context"]["date"] = "2026-12-18T00:00:00+00:00"
+    paths = [write(tmp_path / "monday.json", first), write(tmp_path / "tuesday.json", second)]
+    warnings = []
+    runs, bs = load_all(paths, warn=warnings.append)
+    assert warnings == [] and [r.run for r in runs] == ["monday", "tuesday"] and len(bs) == 2 * len(specs) * 2
+    palette = Palette.of(bs, runs[0].catalogue.families)
+    figs = {p.id: p.make(bs, palette) for p in plots.ALL if p.id in ("throughput", "throughput_ratio")}
+    for plot, fig in figs.items():
+        for ax in fig.axes:
+            lines_ = {ln.get_label(): ln for ln in ax.get_lines() if not ln.get_label().startswith("_")}
+            assert 0 < len(lines_) <= MAX_LINES
+            for label, ln in lines_.items():
+                spec, run = re.fullmatch(r"(.*) \[(monday|tuesday)\]", label).groups()
+                assert f"{spec} [{'tuesday' if run == 'monday' else 'monday'}]" in lines_  # side by side
+                assert to_hex(ln.get_color()) == COLORS[LEGACY_FAMILIES.index(family_of(spec))]
+                assert ln.get_fillstyle() == ("full" if run == "monday" else "none")
+                data = first if run == "monday" else second
+                medians = [statistics.median(repetitions(data, f"sphere/{int(x) + 2}/random/{spec}/closest/1",
+                                                         "rays_per_second")) for x in ln.get_xdata()]
+                if plot == "throughput":  # Mrays/s
+                    assert list(ln.get_ydata()) == pytest.approx([m / 1e6 for m in medians], rel=1e-9)
+                else:  # to the same run's baseline, so the slowdown cancels
+                    base = [statistics.median(repetitions(data, f"sphere/{int(x) + 2}/random/embree:quality=medium/"
+                                                                "closest/1", "rays_per_second")) for x in ln.get_xdata()]
+                    assert list(ln.get_ydata()) == pytest.approx([m / b for m, b in zip(medians, base)], rel=1e-9)
+        shown = [t.get_text() for t in fig.legends[0].get_texts()]
+        assert shown == [f"{s} [{r}]" for s in legend_order(specs) for r in ("monday", "tuesday")]
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)  # for a person to look at
+    figs["throughput"].savefig(SCREENSHOTS / "overlay-throughput.png", dpi=60)
+    page = index_page(runs, bs, [], palette, False)
+    assert "2 runs overlaid: monday, tuesday" in page
+    table = page.split("id=\"all-benchmarks\"")[1]
+    assert re.findall(r"<th class=\"sort\">([^<]*)</th>", table)[:2] == ["run", "scene"]
+    assert sorted(re.findall(r"<tr><td>(monday|tuesday)</td>", table)) == ["monday"] * 8 + ["tuesday"] * 8
+
+
+def test_a_sweeps_shards_are_one_run_and_runs_with_one_name_get_their_commit(tmp_path):
+    data = make_results(reps=2, specs=SOME[:4], tris=[1000], threads=(1,), queries=("closest",))
+    half = len(data["benchmarks"]) // 2
+    shards = [write(tmp_path / f"shard{i}.json", dict(data, benchmarks=part))
+              for i, part in enumerate((data["benchmarks"][:half], data["benchmarks"][half:]))]
+    runs, bs = load_all(shards)
+    assert {r.run for r in runs} == {""} and {b.run for b in bs} == {""}  # one run: nothing to tell apart
+    (tmp_path / "a").mkdir(), (tmp_path / "b").mkdir()
+    again = dict(data, context=dict(data["context"], raybench_commit="0123456789abcdef"))
+    runs, _ = load_all([write(tmp_path / "a" / "r.json", data), write(tmp_path / "b" / "r.json", again)])
+    assert [r.run for r in runs] == ["r 0123abcd", "r 01234567"]
