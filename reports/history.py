@@ -20,7 +20,7 @@ from .compare import (Thresholds, counter_changes, counter_table, has_regression
                       markdown_table, power_note, summary)
 from .model import (AUTO, DETERMINISTIC, WRONG_ANSWERS, Catalogue, Results, compiled_commit, finite_number, load_results, parse_name,
                     write_atomically)
-from .page import COUNT, TEXT, e, page, save_figure, sortable_table
+from .page import COUNT, NUMBER, TEXT, e, page, save_figure, sortable_table
 from .plots.panels import figure_legend, group_by, panels
 from .style import Palette
 
@@ -321,7 +321,7 @@ class HistoryMetric:
 
 # What the history page plots, a figure each (a selector picks one).
 HISTORY_METRICS = {
-    "rays": HistoryMetric("rays per second", "rays_per_second", 1.0, lambda t: t.speed),
+    "rays": HistoryMetric("Mrays/s", "rays_per_second", 1e-6, lambda t: t.speed),
     "cpu": HistoryMetric("CPU time of the tracing threads per pass (ms)", "trace_cpu_seconds", 1e3, lambda t: t.speed),
     "error": HistoryMetric("error rate", "error_rate", 1.0, None),
     "build": HistoryMetric("build time (s)", "build_seconds", 1.0, lambda t: t.build),
@@ -337,6 +337,7 @@ class RunPoint:
     values: dict  # HISTORY_METRICS key -> the median over the run's repetitions (absent: not recorded)
     reference: dict  # key -> the median of the earlier window's medians (absent: no earlier run has it)
     regressed: bool  # as `history check` judged the run against its window
+    why: tuple = ()  # then what regressed: (metric or counter, earlier median, this run, change in %)
 
 
 def machine_series(conn, machine, window=10, thresholds=Thresholds()):
@@ -358,8 +359,12 @@ def machine_series(conn, machine, window=10, thresholds=Thresholds()):
             before = [values(m[name]) for m in earlier if name in m]
             reference = {k: statistics.median(b[k] for b in before if k in b)
                          for k in HISTORY_METRICS if any(k in b for b in before)}
+            why = tuple((c.counter, c.base, c.new, (c.new / c.base - 1) * 100 if c.base else None)
+                        for c in changes if c.verdict == "regression")
+            if v and v.verdict == "regression":
+                why = ((v.metric, v.base, v.new, v.change * 100), *why)
             out.setdefault(name, []).append(RunPoint(i + 1, values(medians[i][name]), reference,
-                                                     has_regression([v] if v else [], changes)))
+                                                     has_regression([v] if v else [], changes), why))
     labels = [f"{i}\n{str(commit or '?')[:7]}" for i, (_, _, commit, _) in enumerate(runs, 1)]
     return labels, out
 
@@ -438,6 +443,26 @@ def _metric_figures(labels, series, palette, folder, i) -> str:
             f"{images}")
 
 
+def _regressions(labels, series, i) -> str:
+    """The machine's regressions page (asv's): a row for each regression
+    `history check` finds in a run (an X on the figures), newest run first:
+    what regressed, its earlier median and this run's."""
+    rows = []
+    for name, points in series.items():
+        n = parse_name(name)
+        for p in points:
+            rows += [[p.run, labels[p.run - 1].split("\n")[1], _readable(name), n.spec if n else name, *why]
+                     for why in p.why]
+    rows.sort(key=lambda r: -r[0])
+    table = (sortable_table([("run", COUNT), ("commit", TEXT), ("benchmark", TEXT), ("spec", TEXT),
+                             ("metric or counter", TEXT), ("earlier median", NUMBER), ("this run", NUMBER),
+                             ("change (%)", NUMBER)], rows, f"regressions-table-{i}")
+             if rows else "<p>None: no run on this machine regressed against its earlier runs.</p>")
+    return (f"<h3 id=\"regressions-{i}\">Regressions</h3><p class=\"caption\">Every regression marked X above, "
+            "newest run first: the metric or counter, the median of the earlier runs' medians (as history check "
+            "judges it) and this run's.</p>" + table)
+
+
 def history_page(db, folder: Path, described: Catalogue) -> str:
     """described: what the report's result files say about their structures
     (the colours follow its family order, as on the report's other pages)."""
@@ -464,6 +489,7 @@ def _history_page(db, folder: Path, described: Catalogue) -> str:
                 specs = {n.spec for n in map(parse_name, series) if n}
                 palette = Palette(described.families, {s: described.accelerator(s).family for s in specs})
                 body.append(_metric_figures(labels, series, palette, folder, i))
+                body.append(_regressions(labels, series, i))
             places = [[len(runs) - k, *run[1:]] for k, run in enumerate(runs)]  # the plots' run numbers
             body.append(sortable_table([("run", COUNT), ("date", TEXT), ("commit", TEXT), ("sweep SHA-256 (start)", TEXT),
                                         ("file", TEXT)], places, f"runs-{i}"))

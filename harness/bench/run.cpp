@@ -420,6 +420,10 @@ nlohmann::ordered_json raybench_block(const Sweep& sweep, const std::vector<Benc
             std::ifstream in(scene.mesh, std::ios::binary);
             const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
             if (in) scenes[scene.name]["mesh_sha256"] = sha256_hex(bytes);  // else its benchmarks fail
+            try {  // its size, which the benchmark names (.../0/...) cannot give
+                scenes[scene.name]["mesh_triangles"] = read_mesh(scene.mesh).size();
+            } catch (const std::exception&) {  // its benchmarks fail and say why
+            }
         }
     }
     block["families"] = families;

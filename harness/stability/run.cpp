@@ -4,6 +4,7 @@
 #include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <map>
 
 #include "accels/accelerator.h"
@@ -77,10 +78,19 @@ Reference reference_for(const StabilityCase& c, Tracer& tracer) {
     return ref;
 }
 
-/// |t - reference| in float ulps of the reference t.
-double t_error_ulps(float t, float reference) {
-    const float ulp = std::nextafter(std::abs(reference), INFINITY) - std::abs(reference);
-    return std::abs(double(t) - double(reference)) / double(ulp);
+/// How far the hit point lies from the reference's, in float ulps of the
+/// largest coordinate of the ray's origin and the reference hit point: a
+/// float kernel computes with both, so it cannot place the point closer than
+/// that. In ulps of t itself a ray starting on the triangle (reference t = 0,
+/// whose ulp is a denormal 1e-45) read as 1e28 ulps for a hit one rounding
+/// away.
+double t_error_ulps(const Ray& ray, float t, float reference) {
+    const Vec3d o(ray.org), d(ray.dir);
+    const double scale = std::max({max_component(abs(o)), max_component(abs(o + d * double(reference))),
+                                   double(std::numeric_limits<float>::min())});
+    const float at = float(scale);
+    const double ulp = double(std::nextafter(at, INFINITY)) - double(at);
+    return std::abs(double(t) - double(reference)) * length(d) / ulp;
 }
 
 bool same_answer(const Hit& a, const Hit& b) {
@@ -100,7 +110,7 @@ void score(CaseOutcome& o, const StabilityCase& c, const Reference& ref, const s
         o.multi_hit_rays += ref.ties[i].size() > 1;
         if (hit.found() && ref.hits[i].found()) {
             if (ref.is_tied(i, hit.prim))
-                o.max_t_error_ulps = std::max(o.max_t_error_ulps, t_error_ulps(hit.t, ref.hits[i].t));
+                o.max_t_error_ulps = std::max(o.max_t_error_ulps, t_error_ulps(c.rays[i], hit.t, ref.hits[i].t));
             else
                 ++o.wrong_prim;
         }

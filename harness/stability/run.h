@@ -31,7 +31,7 @@ struct CaseOutcome {
     /// rays where the two give any other different answer; absent where there
     /// is no same-kernel brute force (brute itself, Embree, CGAL).
     std::optional<std::size_t> traversal_misses = {}, traversal_mismatches = {};
-    double max_t_error_ulps = 0;  ///< float ulps from the reference t, over rays with a tied primitive
+    double max_t_error_ulps = 0;  ///< hit point's distance from the reference's (DESIGN.md)
     double trace_seconds = 0;
     std::size_t degenerate_triangles = 0;  ///< what the structure says it left out
     std::string error = {};                ///< the exception a build or trace threw, if any

@@ -55,20 +55,23 @@ void print_stability_table(const StabilityReport& report, std::ostream& out) {
         for (const CaseOutcome& o : c.outcomes) out << fmt::format("{:>5}", cell(o));
         out << "\n";
     }
-    out << fmt::format("\n{:<4} {:<44} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>9} {:>8}\n", "", "configuration",
-                       "leaks", "false", "wrong", "trav.", "diff", "self", "max ulps", "Mrays/s");
+    out << fmt::format("\n{:<4} {:<44} {:>8} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>9} {:>8}\n", "", "configuration",
+                       "rays", "leaks", "false", "wrong", "trav.", "diff", "self", "max ulps", "Mrays/s");
     for (std::size_t k = 0; k < n; ++k) {
         const Totals t = totals(report, k);
         const auto optional = [](std::optional<std::size_t> v) { return v ? std::to_string(*v) : "-"; };
-        out << fmt::format("{:<4} {:<44} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>9.3g} {:>8.3g}{}\n",
-                           fmt::format("c{}", k + 1), report.configurations[k], t.misses, t.false_hits, t.wrong_prim,
+        out << fmt::format("{:<4} {:<44} {:>8} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>9.3g} {:>8.3g}{}\n",
+                           fmt::format("c{}", k + 1), report.configurations[k], t.rays, t.misses, t.false_hits,
+                           t.wrong_prim,
                            optional(t.traversal_misses), optional(t.traversal_mismatches), t.self_hits,
                            t.max_t_error_ulps, t.trace_seconds > 0 ? double(t.rays) / t.trace_seconds / 1e6 : 0.0,
                            t.failed_cases ? fmt::format("  ERROR in {} case(s)", t.failed_cases) : "");
     }
-    out << "\nleaks: expected hits missed; trav.: misses of the structure where brute force with its kernel hits;\n"
-           "diff: other answers unlike brute force's with its kernel (another primitive or t: a candidate the\n"
-           "kernel places beyond the cell it lies in); self: case 10 hits on the source triangle\n";
+    out << "\nrays: over every case; leaks: expected hits missed; trav.: misses of the structure where brute\n"
+           "force with its kernel hits; diff: other answers unlike brute force's with its kernel (another\n"
+           "primitive or t: a candidate the kernel places beyond the cell it lies in); self: case 10 hits on the\n"
+           "source triangle; max ulps: the hit point's distance from the reference's, in float ulps of the\n"
+           "largest coordinate of the ray's origin and that point\n";
     for (const CaseReport& c : report.cases) {
         if (c.reference_misses)
             out << fmt::format("note: the reference {} misses {} ray(s) of case {} that must hit\n", reference_spec,

@@ -407,6 +407,9 @@ def test_a_replaced_mesh_file_is_another_scene_to_compare(cli, tmp_path):
         data = run_bench(cli, tmp_path, sweep, name=runs[-1].name)
         assert data["raybench"]["scenes"]["file"]["mesh_sha256"] == hashlib.sha256(mesh.read_bytes()).hexdigest()
         assert "mesh_sha256" not in data["raybench"]["scenes"]["ball"]
+        triangles = {e["triangles"] for e in data["benchmarks"]
+                     if e["name"].startswith("file/0/") and e["run_type"] == "iteration"}
+        assert triangles and {data["raybench"]["scenes"]["file"]["mesh_triangles"]} == triangles
     r = reports_cli("compare", *runs, ok=False)
     assert "scene 'file' is another mesh file in the two runs" in r.stdout, r.stdout
     compared = [line for line in r.stdout.splitlines() if line.startswith("| ") and "/random/" in line]

@@ -121,8 +121,9 @@ def test_the_raybench_block_is_the_documented_one(results):
     for spec, entry in block["accelerators"].items():
         assert sorted(entry) == sorted(traits), spec
     assert block["scenes"]["ball"]["needs"], "the sweep's scene declares needs"
-    # mesh_sha256 is only for scenes from a mesh file (test_bench checks it).
-    assert sorted(block["scenes"]["ball"]) == sorted(set(first_column("#### `raybench` block: a scene")) - {"mesh_sha256"})
+    # mesh_sha256 and mesh_triangles are only for scenes from a mesh file (test_bench checks them).
+    assert sorted(block["scenes"]["ball"]) == sorted(set(first_column("#### `raybench` block: a scene"))
+                                                     - {"mesh_sha256", "mesh_triangles"})
 
 
 def test_trace_stats_keys_are_the_documented_ones_in_order(cli, tmp_path):

@@ -142,6 +142,12 @@ def test_report_history_page(tmp_path):
     assert series["bvh:split=sah-binned"]["x"] == [1, 2, 3, 4, 5, 6, 7]  # by run, not by date
     marks = series["regression"]
     assert marks["x"] == [7]
+    # The regressions page lists each X: the run, its commit, the benchmark's panel and spec, what regressed.
+    listed = page.split('id="regressions-0"')[1]
+    rows = re.findall(r"<tr><td[^>]*>(\d+)</td><td>(\w+)</td><td>([^<]*)</td><td>([^<]*)</td><td>(\w+)</td>"
+                      r"<td[^>]*>[^<]*</td><td[^>]*>[^<]*</td><td[^>]*>([^<]*)</td>", listed)
+    assert [(run, spec) for run, _, title, spec, _, _ in rows] == [("7", "bvh:split=sah-binned")]
+    assert float(rows[0][5]) == pytest.approx(30, abs=8)  # 1.3 times slower: +30%, within the noise
     # Every metric recorded has its figure (these results have no CPU time), one shown at a time; titles
     # are readable, not benchmark names.
     assert re.findall(r'<option value="(\w+)">', page) == ["rays", "error", "build", "memory"]
@@ -177,7 +183,7 @@ def test_history_threshold_band_spans_the_earlier_runs_median(tmp_path):
         ln.get_label() == "bvh:split=sah-binned" for ln in ax.get_lines()) and name.split("/")[0] in ax.get_title()
         and f"{int(name.split('/')[1]):,} triangles" in ax.get_title() and name.split("/")[4] in ax.get_title())
     band = next(c for c in ax.collections if c.get_label() == "_threshold bvh:split=sah-binned")
-    medians = [statistics.median(e["rays_per_second"] for e in json.load(open(f))["benchmarks"]
+    medians = [statistics.median(e["rays_per_second"] / 1e6 for e in json.load(open(f))["benchmarks"]
                                  if e.get("run_name") == name and e["run_type"] == "iteration") for f in files]
     reference = statistics.median(medians[:3])  # at run 4
     top = max(v[1] for v in band.get_paths()[0].vertices if v[0] == 4)

@@ -63,6 +63,9 @@ def test_cells_are_the_wrong_answers_of_the_json(stability_json, report_dir):
     assert len(cells) == len(expected)
     for (level, shown), (r, rays) in zip(cells, expected):
         assert r["error"] is None, r
+        # A float kernel's hit lies a few ulps of the coordinates from the exact one; in ulps of t a ray
+        # starting on its triangle (t = 0) or a tiny one far away read as 1e28 or 1e6 ulps.
+        assert 0 <= r["max_t_error_ulps"] < 100, r
         n = r["misses"] + r["false_hits"] + r["wrong_prim"]
         assert shown == str(n)
         assert level == ("ok" if n == 0 else "few" if n <= 0.01 * rays else "many")
