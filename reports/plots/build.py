@@ -5,7 +5,7 @@ builds: the results keep no single build, so build time has no spread."""
 
 from __future__ import annotations
 
-from .panels import at_base_threads, by_spec, group_by, loglog_fit, one_query, panels, small_multiples
+from .panels import at_base_threads, by_spec, group_by, log_size_axis, loglog_fit, one_query, panels, small_multiples
 
 
 def _builds(benchmarks):
@@ -30,12 +30,12 @@ def build_time(benchmarks, palette):
         return None
     fig, cells = small_multiples(scenes, palette, lambda scene: f"{scene}, build time", width=4.8, height=3.6,
                                  legend_width=0)
-    for ax, _, bs in cells:
+    for ax, scene, bs in cells:
         for series, sbs in by_spec(bs, palette):
             sbs = sorted(sbs, key=lambda b: b.triangles)
             xs, ys = [b.triangles for b in sbs], [b.counter("build_seconds") for b in sbs]
             ax.plot(xs, ys, label=f"{series}{fit_label(xs, ys)}", **palette(series))
-        ax.set_xscale("log")
+        log_size_axis(ax, [b.triangles for b in scenes[scene]])
         ax.set_yscale("log")
         ax.set_xlabel("triangles N")
         ax.set_ylabel("build time (s)")

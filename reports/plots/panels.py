@@ -11,6 +11,7 @@ from collections import defaultdict
 import numpy as np
 from matplotlib.container import ErrorbarContainer
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
 
 
 def group_by(benchmarks, key):
@@ -249,6 +250,16 @@ def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=
     return fig, cells
 
 
+def log_size_axis(ax, sizes):
+    """A log x axis of triangle counts; a decade around a block's one size,
+    where matplotlib would otherwise squeeze the axis onto the point and
+    leave its shared panels without a frame."""
+    ax.set_xscale("log")
+    if len(set(sizes)) == 1:
+        ax.set_xlim(sizes[0] / 3, sizes[0] * 3)
+        ax.xaxis.set_minor_formatter(NullFormatter())  # within a decade matplotlib labels every minor tick
+
+
 def size_figure(benchmarks, palette, value, key, title, ylabel, logy=True):
     """Small multiples (a block per key(b) group, a panel per family) of one
     line per spec: value(b), a list of its repetitions' values, against the
@@ -258,11 +269,11 @@ def size_figure(benchmarks, palette, value, key, title, ylabel, logy=True):
     if not groups:
         return None
     fig, cells = small_multiples(groups, palette, title)
-    for ax, _, bs in cells:
+    for ax, key, bs in cells:
         for spec, sbs in by_spec(bs, palette):
             sbs = sorted(sbs, key=lambda b: b.triangles)
             plot_with_spread(ax, [b.triangles for b in sbs], [value(b) for b in sbs], spec, palette(spec))
-        ax.set_xscale("log")
+        log_size_axis(ax, [b.triangles for b in groups[key]])
         if logy:
             ax.set_yscale("log")
         ax.set_xlabel("triangles")

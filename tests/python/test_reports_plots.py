@@ -258,7 +258,10 @@ def test_a_real_tradeoff_sweep_shows_a_front_for_every_scene(cli, tmp_path):
     (tmp_path / "tradeoff.toml").write_text(TRADEOFF)
     results = tmp_path / "tradeoff.json"
     cli("bench", "--config", tmp_path / "tradeoff.toml", "--out", results, "--cache", tmp_path / "cache")
-    figs, _ = figures_of(results, {"speed_accuracy_front"})
+    figs, _ = figures_of(results, {"speed_accuracy_front", "throughput"})
+    for ax in figs["throughput"].axes:  # one size per scene: its point inside a decade, not a collapsed axis
+        (x,), (low, high) = {tuple(ln.get_xdata()) for ln in ax.get_lines()}, ax.get_xlim()
+        assert low < x < high and high / low > 9, ax.get_title()
     fig = figs["speed_accuracy_front"]
     fig.savefig(io.BytesIO(), dpi=60)
     panels = {ax.get_title().split(",")[0]: ax for ax in fig.axes if ax.get_visible()}
