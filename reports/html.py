@@ -220,7 +220,8 @@ def index_page(results, benchmarks, sections, palette, has_history, has_stabilit
     nav = "".join(f"<a href=\"#{sid}\">{e(title)}</a>" for sid, title, _ in sections)
     nav += "<a href=\"#benchmarks\">All benchmarks</a>"
     if has_history:
-        nav += "<a href=\"history.html\">History</a><a href=\"history.html#regressions-0\">Regressions over the history</a>"
+        nav += ("<a href=\"history.html\">History</a>"
+                "<a href=\"history.html#regressions-0\">Regressions over the history</a>")
     if has_stability:
         nav += "<a href=\"stability.html\">Numerical stability</a>"
     body = [

@@ -62,7 +62,8 @@ def kdtree_median_vs_mom(benchmarks, palette):
             median, mom = times.get((run, "median"), {}), times.get((run, "mom"), {})
             common = sorted(set(median) & set(mom))
             if common:  # the run's markers, in the family's colour
-                ax_r.plot(common, [mom[n] / median[n] for n in common], label="mom / median" + (f" [{run}]" if run else ""),
+                label = "mom / median" + (f" [{run}]" if run else "")
+                ax_r.plot(common, [mom[n] / median[n] for n in common], label=label,
                           **dict(palette(one.series), color=palette.color("kdtree"), marker="o", linestyle="-"))
         ax_r.axhline(1.0, color="black", linewidth=0.8, alpha=0.5)
         ax_t.set_yscale("log")

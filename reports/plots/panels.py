@@ -256,7 +256,7 @@ def log_size_axis(ax, sizes):
     leave its shared panels without a frame."""
     ax.set_xscale("log")
     if len(set(sizes)) == 1:
-        ax.set_xlim(sizes[0] / 3, sizes[0] * 3)
+        ax.set_xlim(sizes[0] / 10**0.5, sizes[0] * 10**0.5)
         ax.xaxis.set_minor_formatter(NullFormatter())  # within a decade matplotlib labels every minor tick
 
 

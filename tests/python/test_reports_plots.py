@@ -260,7 +260,7 @@ def test_a_real_tradeoff_sweep_shows_a_front_for_every_scene(cli, tmp_path):
     cli("bench", "--config", tmp_path / "tradeoff.toml", "--out", results, "--cache", tmp_path / "cache")
     figs, _ = figures_of(results, {"speed_accuracy_front", "throughput"})
     for ax in figs["throughput"].axes:  # one size per scene: its point inside a decade, not a collapsed axis
-        (x,), (low, high) = {tuple(ln.get_xdata()) for ln in ax.get_lines()}, ax.get_xlim()
+        (x,), (low, high) = {float(x) for ln in ax.get_lines() for x in ln.get_xdata()}, ax.get_xlim()
         assert low < x < high and high / low > 9, ax.get_title()
     fig = figs["speed_accuracy_front"]
     fig.savefig(io.BytesIO(), dpi=60)
@@ -475,8 +475,9 @@ def test_two_runs_overlay_with_each_run_labelled(tmp_path):
                 if plot == "throughput":  # Mrays/s
                     assert list(ln.get_ydata()) == pytest.approx([m / 1e6 for m in medians], rel=1e-9)
                 else:  # to the same run's baseline, so the slowdown cancels
-                    base = [statistics.median(repetitions(data, f"sphere/{int(x) + 2}/random/embree:quality=medium/"
-                                                                "closest/1", "rays_per_second")) for x in ln.get_xdata()]
+                    base = [statistics.median(repetitions(
+                        data, f"sphere/{int(x) + 2}/random/embree:quality=medium/closest/1", "rays_per_second"))
+                        for x in ln.get_xdata()]
                     assert list(ln.get_ydata()) == pytest.approx([m / b for m, b in zip(medians, base)], rel=1e-9)
         shown = [t.get_text() for t in fig.legends[0].get_texts()]
         assert shown == [f"{s} [{r}]" for s in legend_order(specs) for r in ("monday", "tuesday")]
