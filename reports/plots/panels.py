@@ -257,6 +257,7 @@ def log_size_axis(ax, sizes):
     ax.set_xscale("log")
     if len(set(sizes)) == 1:
         ax.set_xlim(sizes[0] / 10**0.5, sizes[0] * 10**0.5)
+        ax.set_xticks([sizes[0]], [f"{sizes[0]:,.0f}"])  # the count itself, in full
         ax.xaxis.set_minor_formatter(NullFormatter())  # within a decade matplotlib labels every minor tick
 
 
