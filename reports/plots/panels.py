@@ -11,6 +11,7 @@ from collections import defaultdict
 import numpy as np
 from matplotlib.container import ErrorbarContainer
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
 
 
 def group_by(benchmarks, key):
@@ -22,8 +23,9 @@ def group_by(benchmarks, key):
 
 
 def by_spec(benchmarks, palette):
-    """[(spec, its benchmarks)] in the palette's legend order."""
-    groups = group_by(benchmarks, lambda b: b.spec)
+    """[(series, its benchmarks)] in the palette's legend order: a line per
+    spec, and per run where a report overlays several (Benchmark.series)."""
+    groups = group_by(benchmarks, lambda b: b.series)
     return [(spec, groups[spec]) for spec in palette.ordered(groups)]
 
 
@@ -55,10 +57,17 @@ def one_query(benchmarks):
     return [b for b in benchmarks if b.query == queries[b.scene]]
 
 
-def panel_title(scene, rays=None, query=None, extra=None):
+def ray_count(b) -> int:
+    """The rays of b's ray set, which a panel's title gives with their kind."""
+    return int(b.counter("rays") or 0)
+
+
+def panel_title(scene, rays=None, query=None, extra=None, count=None):
+    """`scene, 10,000 random rays, closest, extra`: rays is the ray kind,
+    count how many."""
     bits = [scene]
     if rays:
-        bits.append(f"{rays} rays")
+        bits.append(f"{count:,} {rays} rays" if count else f"{rays} rays")
     if query:
         bits.append(query)
     if extra:
@@ -101,6 +110,11 @@ def samples(b, key):
     """A counter's value in each repetition of b where it was written: what
     a point's median and spread are taken over."""
     return [r[key] for r in b.repetition_counters if key in r and math.isfinite(r[key])]
+
+
+def mrays(b):
+    """Each repetition's speed in Mrays/s, the unit of every rate plot."""
+    return [r / 1e6 for r in samples(b, "rays_per_second")]
 
 
 def quartiles(values):
@@ -193,15 +207,17 @@ def panel_margins(fig_width, fig_height, ncols, nrows, width, height, legend_wid
 def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=3.2):
     """A block of panels per group ({key: benchmarks}), one panel per family
     in the registry's order, MAX_COLUMNS to a row (a family with more than
-    MAX_LINES specs takes several panels), the same family in the same place
+    MAX_LINES lines, one per spec and overlaid run, takes several panels), the same family in the same place
     in every block; x and y shared within a block, so a block compares one
     group across families on one scale. A family a group
     lacks leaves its place blank. Returns the figure and [(axes, key,
     benchmarks)]."""
     places = []  # (family, its specs in this panel), the same for every group
+    runs = len({b.run for bs in groups.values() for b in bs})
+    per_panel = max(1, MAX_LINES // runs)  # each spec a line per overlaid run
     for family in palette.families:
         specs = palette.ordered({b.spec for bs in groups.values() for b in bs if b.family == family})
-        places += [(family, set(specs[i:i + MAX_LINES])) for i in range(0, len(specs), MAX_LINES)]
+        places += [(family, set(specs[i:i + per_panel])) for i in range(0, len(specs), per_panel)]
     ncols = min(len(places), MAX_COLUMNS)
     rows_per_group = math.ceil(len(places) / ncols)
     fig_width, fig_height = width * ncols + legend_width, height * rows_per_group * len(groups)
@@ -234,6 +250,17 @@ def small_multiples(groups, palette, title, width=4.6, height=3.4, legend_width=
     return fig, cells
 
 
+def log_size_axis(ax, sizes):
+    """A log x axis of triangle counts; a decade around a block's one size,
+    where matplotlib would otherwise squeeze the axis onto the point and
+    leave its shared panels without a frame."""
+    ax.set_xscale("log")
+    if len(set(sizes)) == 1:
+        ax.set_xlim(sizes[0] / 10**0.5, sizes[0] * 10**0.5)
+        ax.set_xticks([sizes[0]], [f"{sizes[0]:,.0f}"])  # the count itself, in full
+        ax.xaxis.set_minor_formatter(NullFormatter())  # within a decade matplotlib labels every minor tick
+
+
 def size_figure(benchmarks, palette, value, key, title, ylabel, logy=True):
     """Small multiples (a block per key(b) group, a panel per family) of one
     line per spec: value(b), a list of its repetitions' values, against the
@@ -243,11 +270,11 @@ def size_figure(benchmarks, palette, value, key, title, ylabel, logy=True):
     if not groups:
         return None
     fig, cells = small_multiples(groups, palette, title)
-    for ax, _, bs in cells:
+    for ax, key, bs in cells:
         for spec, sbs in by_spec(bs, palette):
             sbs = sorted(sbs, key=lambda b: b.triangles)
             plot_with_spread(ax, [b.triangles for b in sbs], [value(b) for b in sbs], spec, palette(spec))
-        ax.set_xscale("log")
+        log_size_axis(ax, [b.triangles for b in groups[key]])
         if logy:
             ax.set_yscale("log")
         ax.set_xlabel("triangles")
