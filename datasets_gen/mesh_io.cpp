@@ -365,8 +365,7 @@ Declared scan_obj(const FileContext& file, std::string_view text) {
 }
 
 /// OFF: a header word ending in "OFF", the counts "V F E", V vertex lines and F
-/// face lines "n i0 .. in-1 [colour]". "OFF BINARY" keeps its counts in
-/// big-endian ints after the header line. OpenMesh's reader takes '#'
+/// face lines "n i0 .. in-1 [colour]". OpenMesh's reader takes '#'
 /// comments (CGAL's OFF files open with a block of them) and float face
 /// colours for data, so it is given the file without either.
 Declared scan_off(const FileContext& file, std::string_view text) {
@@ -377,22 +376,12 @@ Declared scan_off(const FileContext& file, std::string_view text) {
     if (tok[0].size() < 3 || tok[0].substr(tok[0].size() - 3) != "OFF")
         file.fail_at(lines.line_number(), "expected an OFF header, found " + excerpt(tok[0]));
     Declared d;
-    if (tok.size() > 1 && tok[1] == "BINARY") {
-        const std::string_view body = lines.rest();
-        if (body.size() < 12) file.fail("truncated binary OFF header");
-        auto big_endian = [&](std::size_t at) {
-            std::uint32_t v;
-            std::memcpy(&v, body.data() + at, 4);
-            return std::endian::native == std::endian::little ? __builtin_bswap32(v) : v;
-        };
-        d.vertices = big_endian(0);
-        d.faces = big_endian(4);
-        // Each vertex is 3 floats, each face at least its corner count and 3
-        // corners: counts that cannot fit are refused before OpenMesh reads
-        // (it would add vertices past the end until memory runs out).
-        file.check_fits(body.size() - 12, {{d.vertices, 12, "vertices"}, {d.faces, 16, "faces"}}, "binary OFF");
-        return d;
-    }
+    // Geomview's OFF BINARY is big-endian; OpenMesh reads it in the
+    // machine's byte order, takes a valid file's counts for others and adds
+    // faces past its end until memory runs out. So it is not read at all.
+    if (tok.size() > 1 && tok[1] == "BINARY")
+        file.fail_at(lines.line_number(), "binary OFF is not read (OpenMesh misreads its big-endian counts): "
+                                          "convert it to ASCII OFF or PLY");
     std::string& clean = d.openmesh_text;
     clean.reserve(text.size());
     clean.append(tok[0]).append("\n");

@@ -331,8 +331,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"huge_version.ply", "ply\nformat binary_little_endian 1e999999\nelement vertex 0\nend_header\n",
                 {"line 2", "1.0"}},
         BadFile{"two.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", {"line 3", "face 0", "2 corners"}},
+        // Binary OFF, which OpenMesh misreads: refused before anything is allocated.
+        BadFile{"ascii_counts.off", "OFF BINARY\n100 196 0\n0 0 1\n", {"line 1", "binary OFF is not read"}},
+        BadFile{"binary.off", std::string("OFF BINARY\n") + std::string("\0\0\0\3\0\0\0\1\0\0\0\0", 12) +
+                                  std::string(36 + 16, '\0'),
+                {"line 1", "binary OFF is not read"}},
         // Header counts more than the file can hold: refused before anything is allocated.
-        BadFile{"ascii_counts.off", "OFF BINARY\n100 196 0\n0 0 1\n", {"binary OFF", "825241632 vertices", "more than"}},
         BadFile{"huge_faces.ply", ply_binary_header("3", "1000000000000") + std::string(36, '\0'),
                 {"binary PLY", "1000000000000 'face' elements", "more than 36 bytes"}},
         BadFile{"huge_vertices.ply", ply_binary_header("1000000000000", "1") + std::string(49, '\0'),
