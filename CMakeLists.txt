@@ -22,6 +22,8 @@ option(RAYBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 # scripts/test is such a build); `raybench list` shows what was compiled in.
 option(RAYBENCH_WITH_EMBREE "Compile in Intel Embree as the accelerator `embree`" ON)
 option(RAYBENCH_WITH_CGAL "Compile in CGAL's AABB_tree as the accelerator `cgal`" ON)
+# The libFuzzer targets of the file readers (tests/fuzz, scripts/fuzz); clang only.
+option(RAYBENCH_FUZZ "Build the readers' libFuzzer targets (tests/fuzz; needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 # No fused multiply-add contraction: with -march=native GCC would otherwise
@@ -83,4 +85,7 @@ add_subdirectory(harness)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(RAYBENCH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
