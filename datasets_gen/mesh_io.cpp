@@ -369,7 +369,7 @@ Declared scan_obj(const FileContext& file, std::string_view text) {
 Declared scan_off(const FileContext& file, std::string_view text) {
     LineScanner lines(text);
     std::string_view line;
-    lines.next(line, true);
+    if (!lines.next(line, true)) file.fail("no OFF header: the file holds only comments");
     auto tok = LineScanner::tokens(line);
     if (tok[0].size() < 3 || tok[0].substr(tok[0].size() - 3) != "OFF")
         file.fail_at(lines.line_number(), "expected an OFF header, found " + excerpt(tok[0]));

@@ -286,6 +286,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadFile{"empty.obj", "", {"empty"}},
         BadFile{"blank.off", "  \n\n", {"empty"}},
+        BadFile{"comments_only.off", "# a comment block and nothing else\n", {"no OFF header", "only comments"}},
         BadFile{"junk.obj", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16), {"no faces", "'\\x89PNG\\x0d'"}},
         BadFile{"vertices_only.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", {"no faces"}},
         BadFile{"no_facets.stl", "solid x\nendsolid x\n", {"no faces", "'solid x'"}},
