@@ -499,13 +499,15 @@ def read_result_file(path: str | Path) -> dict:
     for i, e in enumerate(data["benchmarks"]):
         if not isinstance(e, dict) or not isinstance(e.get("name"), str):
             _fail(path, f"benchmarks[{i}] has no 'name'")
+        if not isinstance(e.get("run_name", ""), str):
+            _fail(path, f"benchmarks[{i}] ('{e['name']}'): run_name must be a string, got {e['run_name']!r}")
     return data
 
 
 def _entry_ms(path, i, entry) -> float:
     unit = entry.get("time_unit", "ns")
     t = entry.get("real_time")
-    if unit not in TIME_UNIT_MS:
+    if not isinstance(unit, str) or unit not in TIME_UNIT_MS:
         _fail(path, f"benchmarks[{i}] ('{entry.get('name')}'): unknown time_unit '{unit}'")
     if not isinstance(t, (int, float)) or isinstance(t, bool) or not math.isfinite(t) or t < 0:
         _fail(path, f"benchmarks[{i}] ('{entry.get('name')}'): real_time must be a non-negative number, got {t!r}")
