@@ -73,7 +73,12 @@ def main(raybench, out):
     dirs = {t: out / t for t in ("obj", "off", "ply", "stl", "rays", "sweep")}
     for d in dirs.values():
         d.mkdir(parents=True)
-    run = lambda *args: subprocess.run([raybench, *args], check=True, stdout=subprocess.DEVNULL)
+
+    def run(*args):
+        done = subprocess.run([raybench, *args], capture_output=True, text=True)
+        if done.returncode:
+            sys.exit(f"seeds: error: raybench {' '.join(args)}: {done.stderr.strip()}")
+
     for name, args in MESHES.items():
         for ext in ("obj", "off", "ply"):
             run("gen", *args, "--out", str(dirs[ext] / f"{name}.{ext}"))
