@@ -21,7 +21,7 @@ from .table import speed_table
 
 def cmd_build(args):
     selection = Selection(*(tuple(v or ()) for v in (args.scene, args.spec, args.query)))
-    out = build_report(args.results, args.out, args.history, args.stability, selection, args.csv)
+    out = build_report(args.results, args.out, args.history, args.stability, selection, args.csv, args.remeasured)
     print(f"report written to {out / 'index.html'}")
     return 0
 
@@ -131,6 +131,8 @@ def parser():
     b.add_argument("results", nargs="+", help="result files of raybench bench")
     b.add_argument("--out", required=True, help="report folder (replaced as a whole when done)")
     b.add_argument("--history", help="history database: adds history.html")
+    b.add_argument("--remeasured", metavar="RERUN", help="with --history: the nightly's re-run of the newest run's "
+                   "suspects, on which their speed and build time are judged")
     b.add_argument("--stability", help="JSON of `raybench stability --out`: adds stability.html")
     b.add_argument("--csv", metavar="DIR", help="also write DIR/benchmarks.csv: a row per benchmark shown")
     b.add_argument("--scene", action="append", metavar="NAME",

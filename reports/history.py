@@ -226,12 +226,19 @@ class Check:
         return has_regression(self.verdicts, self.changes)
 
 
-def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO) -> Check:
+# The counters a re-run measures anew; the others are exact for an input.
+REMEASURABLE = ("build_seconds",)
+
+
+def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO, remeasured=None) -> Check:
     """Judges a result file (normally the newest run) against up to `window`
     earlier runs on its machine (none: a Check with no earlier runs); raises
     NothingCompared when there are earlier runs and no benchmark of this one
-    is among them."""
+    is among them. `remeasured`: a result file of the nightly's re-run of the
+    suspects, whose speed and build time are judged on it instead (the
+    counters that are exact for an input stay this run's)."""
     results: Results = load_results(results_path)
+    again = {b.name: b for b in load_results(remeasured).benchmarks} if remeasured else {}
     if not Path(db).exists():  # a first night: no earlier run, and a check creates no database
         return Check(results, [], [], failures(results.failed, ()), 0)
     machine = results.context.get("machine_fingerprint")
@@ -252,6 +259,9 @@ def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO)
     matched = 0
     for b in results.benchmarks:
         v, c = judge_against_window(b.name, b.repetitions, window_reps, metric, thresholds)
+        if b.name in again:
+            v, c_again = judge_against_window(b.name, again[b.name].repetitions, window_reps, metric, thresholds)
+            c = [x for x in c if x.counter not in REMEASURABLE] + [x for x in c_again if x.counter in REMEASURABLE]
         runs_with_it = sum(b.name in run for run in window_reps)
         matched += runs_with_it > 0
         check.short += 0 < runs_with_it < thresholds.history_runs
@@ -261,10 +271,6 @@ def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO)
         raise NothingCompared(f"{results_path}: none of its {len(results.benchmarks)} benchmarks is in the "
                               f"{len(earlier)} earlier run(s) on machine {machine} in {db} (a renamed sweep?)")
     return check
-
-
-# The counters a re-run measures anew; the others are exact for an input.
-REMEASURABLE = ("build_seconds",)
 
 
 def write_suspects(c: Check, path):

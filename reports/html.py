@@ -156,10 +156,11 @@ def family_key(palette, families):
                    for f in palette.families if f in families)
 
 
-def verdict_section(results, history_db) -> str:
+def verdict_section(results, history_db, remeasured=None) -> str:
     """What a person must see first: the benchmarks that failed, the newest
-    run judged against its history (as `history check` judges it), and a
-    busy machine."""
+    run judged against its history (as `history check` judges it; with
+    `remeasured`, the nightly's re-run of its suspects, as the nightly judges
+    them), and a busy machine."""
     newest = max(results, key=lambda r: str(r.context.get("date", "")))
     body = [f"<p class=\"warning\">{len(r.failed)} benchmark(s) of {e(Path(r.path).name)} failed and are not shown: "
             + "; ".join(f"{e(name)} ({e(message)})" for name, message in r.failed.items()) + "</p>"
@@ -168,7 +169,7 @@ def verdict_section(results, history_db) -> str:
         body.append(f"<p class=\"warning\">{e(note)} Its timings are less certain than usual.</p>")
     if history_db is not None:
         try:
-            c = check_run(newest.path, history_db)
+            c = check_run(newest.path, history_db, remeasured=remeasured)
         except NothingCompared as ex:
             c, body = None, body + [f"<p class=\"warning\">{e(str(ex))}</p>"]
         if c is not None and not c.earlier:
@@ -284,7 +285,8 @@ def write_csv(benchmarks, folder: Path):
     write_atomically(folder / "benchmarks.csv", rows.getvalue())
 
 
-def build_report(result_paths, out, history_db=None, stability=None, selection=Selection(), csv_dir=None):
+def build_report(result_paths, out, history_db=None, stability=None, selection=Selection(), csv_dir=None,
+                 remeasured=None):
     """The report of the benchmarks `selection` keeps (ResultsError when it
     keeps none); with csv_dir, their CSV there too."""
     out = Path(out).resolve()
@@ -307,7 +309,7 @@ def build_report(result_paths, out, history_db=None, stability=None, selection=S
         # Before the plots, which take the longest: a bad file fails fast.
         if stability is not None:
             write_stability_page(stability, tmp)
-        verdicts = verdict_section(results, history_db)
+        verdicts = verdict_section(results, history_db, remeasured)
         sections = plot_sections(benchmarks, palette, tmp)
         if history_db is not None:
             (tmp / "history.html").write_text(history_page(history_db, tmp, described), encoding="utf-8")

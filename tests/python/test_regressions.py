@@ -7,6 +7,7 @@ error (exit 2)."""
 
 import json
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -128,6 +129,15 @@ def test_the_report_opens_with_the_verdict(runs, db, tmp_path):
     verdict = page[page.index('id="verdict"'):page.index('id="context"')]
     assert "against 8 earlier run(s)" in verdict and 'href="history.html"' in verdict
     assert SLOWER in verdict and LESS_ACCURATE in verdict and "wrong_prim" in verdict
+    assert re.search(f"regression</td><td[^>]*>{re.escape(SLOWER)}</td><td[^>]*>ratio<", verdict), verdict
+    # The nightly's re-run of the suspects, here as fast as ever, refutes the
+    # slowdown; the wrong answers, exact for the input, stay this run's.
+    reports_cli("build", runs["costlier"], "--history", history, "--remeasured", runs["history"][0],
+                "--scene", "edges", "--out", tmp_path / "refuted")
+    page = (tmp_path / "refuted" / "index.html").read_text()
+    verdict = page[page.index('id="verdict"'):page.index('id="context"')]
+    assert not re.search(f"regression</td><td[^>]*>{re.escape(SLOWER)}</td><td[^>]*>ratio<", verdict), verdict
+    assert LESS_ACCURATE in verdict and "wrong_prim" in verdict
 
 
 def nightly(tmp_path, db_runs, raybench_bin, sweep=NIGHTLY):
