@@ -50,9 +50,8 @@ inline std::vector<BenchmarkRun> gathered_runs(std::vector<BenchmarkRun> runs, s
         const double scale = statistic.unit_ == benchmark::kTime ? double(real.size()) : 1.0;
         a.real_accumulated_time = statistic.compute_(real) * scale;
         a.cpu_accumulated_time = statistic.compute_(cpu) * scale;
-        for (auto& [name, counter] : a.counters)
-            if (counters[name].size() == real.size()) counter.value = statistic.compute_(counters[name]);
-        std::erase_if(a.counters, [&](const auto& c) { return counters[c.first].size() != real.size(); });
+        // Every repetition of a benchmark sets the same counters (BenchRunner::run).
+        for (auto& [name, counter] : a.counters) counter.value = statistic.compute_(counters.at(name));
         aggregates.push_back(std::move(a));
     }
     runs.insert(runs.end(), aggregates.begin(), aggregates.end());

@@ -184,12 +184,7 @@ public:
     /// What `count_instructions` counted, by benchmark.
     void set_instructions(std::map<std::size_t, InstructionCounts> counts) { instructions_ = std::move(counts); }
 
-    /// The benchmarks' names, in the sweep's order.
-    std::vector<std::string> names() const {
-        std::vector<std::string> out;
-        for (const BenchCase& c : cases_) out.push_back(c.name());
-        return out;
-    }
+    const std::vector<BenchCase>& cases() const { return cases_; }
 
     /// The benchmarks that failed, each with its reason, in run order.
     const std::vector<std::pair<std::string, std::string>>& failures() const { return failures_; }
@@ -399,6 +394,13 @@ private:
     std::map<std::size_t, InstructionCounts> instructions_;
 };
 
+/// The benchmarks' names, in their order.
+std::vector<std::string> names_of(const std::vector<BenchCase>& cases) {
+    std::vector<std::string> names;
+    for (const BenchCase& c : cases) names.push_back(c.name());
+    return names;
+}
+
 /// Google Benchmark's console table on stdout, and its JSON kept in memory
 /// until the run is over, so that an interrupted run leaves no file behind.
 /// Each benchmark's repetitions, measured apart, are gathered into one
@@ -534,8 +536,7 @@ int run_bench(const BenchOptions& o) {
 
     // The whole selection, in its order: a resumed run writes all of it.
     const nlohmann::ordered_json block = raybench_block(sweep, cases);
-    std::vector<std::string> names;
-    for (const BenchCase& c : cases) names.push_back(c.name());
+    const std::vector<std::string> names = names_of(cases);
     MeasuredEntries earlier;
     if (o.resume && std::filesystem::exists(o.out)) {
         if (o.instructions) context.emplace_back("raybench_instructions", "");  // compared as present or absent
@@ -581,7 +582,7 @@ int run_bench(const BenchOptions& o) {
     const std::uint64_t seed = o.order_seed ? *o.order_seed : std::random_device{}();
     benchmark::AddCustomContext("raybench_order_seed", std::to_string(seed));
     runner.register_all(seed);
-    ConsoleAndJson reporter(runner.names(), sweep.repetitions);
+    ConsoleAndJson reporter(names_of(runner.cases()), sweep.repetitions);
     benchmark::RunSpecifiedBenchmarks(&reporter);
     benchmark::Shutdown();
     std::cerr << (isatty(STDERR_FILENO) ? "\r\033[K" : "") << "done\n";
