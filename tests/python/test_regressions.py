@@ -26,17 +26,20 @@ LESS_ACCURATE = RENAMED["edges/20000/edges/bvh:split=sah-binned/closest/1"]
 @pytest.fixture(scope="module")
 def runs(raybench_bin, tmp_path_factory):
     """A history of identical runs, every other one beside a busy process,
-    one more busy one, and the costlier work."""
+    one more busy one, the costlier work, and the much costlier work: a
+    slowdown no noise hides beside the wrong answers of Möller–Trumbore."""
     folder = tmp_path_factory.mktemp("runs")
     cache = folder / "cache"
     history = [(busy_bench if i % 2 else bench)(raybench_bin, folder, f"same-{i}", NIGHTLY, cache) for i in range(8)]
     # A grid traces this scene about 5x slower than the SAH BVH: a slowdown
     # that no metric's run-to-run spread on a shared machine can hide.
-    much = NIGHTLY.replace('accels = ["bvh:split=sah-binned", "bvh:split=median"]', 'accels = ["grid:res=8"]')
+    much = (NIGHTLY.replace('accels = ["bvh:split=sah-binned", "bvh:split=median"]', 'accels = ["grid:res=8"]')
+            .replace('"bvh:split=sah-binned,kernel=wt"]', '"bvh:split=sah-binned"]'))
+    renames = {"ball/20000/random/grid:res=8/closest/1": SLOWER,
+               "edges/20000/edges/bvh:split=sah-binned/closest/1": LESS_ACCURATE}
     return {"history": history, "busy": busy_bench(raybench_bin, folder, "busy", NIGHTLY, cache),
             "costlier": costlier_run(raybench_bin, folder, "costlier", cache),
-            "much-costlier": renamed_run(raybench_bin, folder, "much-costlier", much,
-                                         {"ball/20000/random/grid:res=8/closest/1": SLOWER}, cache)}
+            "much-costlier": renamed_run(raybench_bin, folder, "much-costlier", much, renames, cache)}
 
 
 def flagged(stdout):
@@ -121,10 +124,13 @@ def test_a_run_that_matches_nothing_exits_2(runs, db, tmp_path):
 
 
 def test_the_report_opens_with_the_verdict(runs, db, tmp_path):
+    # The much costlier run: the costlier one's 25-35% slowdown is missed in
+    # about one run of ten (`python3 -m reports trial`), and more on a busy
+    # machine.
     history = tmp_path / "history.sqlite"
     shutil.copy(db, history)
-    reports_cli("history", "add", runs["costlier"], "--db", history)
-    reports_cli("build", runs["costlier"], "--history", history, "--out", tmp_path / "report")
+    reports_cli("history", "add", runs["much-costlier"], "--db", history)
+    reports_cli("build", runs["much-costlier"], "--history", history, "--out", tmp_path / "report")
     page = (tmp_path / "report" / "index.html").read_text()
     verdict = page[page.index('id="verdict"'):page.index('id="context"')]
     assert "against 8 earlier run(s)" in verdict and 'href="history.html"' in verdict
@@ -132,7 +138,7 @@ def test_the_report_opens_with_the_verdict(runs, db, tmp_path):
     assert re.search(f"regression</td><td[^>]*>{re.escape(SLOWER)}</td><td[^>]*>ratio<", verdict), verdict
     # The nightly's re-run of the suspects, here as fast as ever, refutes the
     # slowdown; the wrong answers, exact for the input, stay this run's.
-    reports_cli("build", runs["costlier"], "--history", history, "--remeasured", runs["history"][0],
+    reports_cli("build", runs["much-costlier"], "--history", history, "--remeasured", runs["history"][0],
                 "--scene", "edges", "--out", tmp_path / "refuted")
     page = (tmp_path / "refuted" / "index.html").read_text()
     verdict = page[page.index('id="verdict"'):page.index('id="context"')]
