@@ -25,7 +25,7 @@ Shape make_city(const GeneratorRequest& request) {
     const auto boxes = std::max<std::size_t>(1, std::size_t(box_share * double(request.tris)) / box_triangles);
     const std::size_t ground_target =
         request.tris > boxes * box_triangles + 2 ? request.tris - boxes * box_triangles : 2;
-    const GridSize ground = fit_grid(ground_target, 1.0, 1, 1);
+    const GridSize ground = fit_grid(ground_target, 1.0, 1, 1, request.most - std::min(request.most, boxes * box_triangles));
     Random random(request.seed);
 
     Shape s;

@@ -11,7 +11,7 @@ namespace {
 
 Shape make_plane(const GeneratorRequest& request) {
     const double jitter = request.params.at("jitter");
-    const GridSize grid = fit_grid(request.tris, 1.0, 1, 1);
+    const GridSize grid = fit_grid(request.tris, 1.0, 1, 1, request.most);
     const std::size_t nx = grid.cols, ny = grid.rows;
     Random random(request.seed);
     // Moving each vertex by less than a quarter of a cell keeps every quad

@@ -24,7 +24,7 @@ Shape make_sphere(const GeneratorRequest& request) {
     // the poles spend one band's quads as two fans, which is the same count
     // with rings + 1 latitude bands. Slices run twice the rings, so the quads
     // are about square at the equator.
-    const GridSize grid = fit_grid(request.tris, 2.0, 1, 3);
+    const GridSize grid = fit_grid(request.tris, 2.0, 1, 3, request.most);
     const std::size_t rings = grid.rows, slices = grid.cols;
 
     const auto place = [&](const Vec3d& direction) {

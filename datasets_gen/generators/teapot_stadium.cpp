@@ -26,7 +26,8 @@ Shape make_teapot_stadium(const GeneratorRequest& request) {
 
     GeneratorRequest model_request{request.tris > room_triangles ? request.tris - room_triangles : 1,
                                    request.seed,
-                                   {{"radius", model_radius}, {"bumps", model_bumps}}};
+                                   {{"radius", model_radius}, {"bumps", model_bumps}},
+                                   request.most - std::min(request.most, room_triangles)};
     Shape s = sphere_generator().make(model_request);
     add_box(s, {-1, -1, -1}, {1, 1, 1}, per_face);
     return s;

@@ -15,7 +15,7 @@ constexpr double base_cells = 4.0;
 Shape make_terrain(const GeneratorRequest& request) {
     const double roughness = request.params.at("roughness");
     const double height = request.params.at("height");
-    const GridSize grid = fit_grid(request.tris, 1.0, 1, 1);
+    const GridSize grid = fit_grid(request.tris, 1.0, 1, 1, request.most);
     const std::size_t nx = grid.cols, ny = grid.rows;
 
     // Octaves until the finest is about one grid cell: finer detail would fall

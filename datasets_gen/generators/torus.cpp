@@ -19,7 +19,7 @@ Shape make_torus(const GeneratorRequest& request) {
                              std::to_string(major) + " (a ring torus)");
     // Columns run around the major circle, rows around the minor one; the
     // aspect major / minor makes the quads about square on the outer equator.
-    const GridSize grid = fit_grid(request.tris, major / minor, 3, 3);
+    const GridSize grid = fit_grid(request.tris, major / minor, 3, 3, request.most);
     const std::size_t cols = grid.cols, rows = grid.rows;
     // The seed turns the tessellation about both circles (where the seams fall).
     Random random(request.seed);

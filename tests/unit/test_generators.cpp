@@ -46,15 +46,20 @@ TEST(Generators, ReachTheRequestedCountWithinTenPercent) {
         }
 }
 
-TEST(Generators, ASpongeNeverRoundsPastTheMostItMayMake) {
-    // --tris 100000000 made 104,497,152 triangles, over the cap: at 1000 the
-    // closest sponge is likewise just over.
-    const GeneratorInfo& menger = generator_info("menger");
-    const std::map<std::string, double> common{{"scale", 1}, {"offset", 0}, {"degenerate", 0}};
-    EXPECT_GT(menger.make({1000, 1, common}).size(), 1000u);
-    const Mesh capped = menger.make({1000, 1, common, 1000});
-    EXPECT_LE(capped.size(), 1000u);
-    EXPECT_GE(capped.size(), 950u);
+TEST(Generators, NeverRoundPastTheMostTheyMayMake) {
+    // `gen menger --tris 100000000` made 104,497,152 triangles, over the cap,
+    // and the grid-sized shapes round up to 2% past a count: each, asked for
+    // at most its target, stays at or under it and within 10% of it.
+    for (const GeneratorInfo& info : generator_registry()) {
+        std::map<std::string, double> defaults;
+        for (const ParamInfo& p : info.params) defaults[p.key] = std::stod(p.default_value);
+        for (std::size_t tris : {20, 37, 100, 1000, 4567, 10000, 100000}) {
+            const std::size_t unbounded = info.make({tris, 1, defaults}).size();
+            const std::size_t capped = info.make({tris, 1, defaults, tris}).size();
+            EXPECT_LE(capped, tris) << info.name << " --tris " << tris << " (unbounded: " << unbounded << ")";
+            EXPECT_NEAR(double(capped), double(tris), 0.1 * double(tris)) << info.name << " --tris " << tris;
+        }
+    }
 }
 
 TEST(MemoryBudget, RefusesWhatTheMachineCannotHoldAndSaysHowMuch) {
