@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import signal
 import sys
 
 from . import history, trial
@@ -227,5 +229,35 @@ def main(argv=None):
         return 2
 
 
+class Signalled(BaseException):
+    """SIGTERM or SIGHUP, raised where the command is, as Python raises
+    KeyboardInterrupt for SIGINT: the cleanup of its atomic writes (the
+    temporary files and folders beside their targets) then runs."""
+
+    def __init__(self, signum):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _raise_signalled(signum, _frame):
+    raise Signalled(signum)
+
+
+def run_command():
+    """main() as a process: a signal ends it after the cleanup, by the
+    signal's default action (as raybench does; the shell says 128 + N) and
+    without a traceback. An ignored signal stays ignored (nohup)."""
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        if signal.getsignal(sig) is not signal.SIG_IGN:
+            signal.signal(sig, _raise_signalled)
+    try:
+        return main()
+    except (KeyboardInterrupt, Signalled) as e:
+        signum = e.signum if isinstance(e, Signalled) else signal.SIGINT
+        signal.signal(signum, signal.SIG_DFL)
+        os.kill(os.getpid(), signum)
+        raise  # not reached: the signal's default action ends the process
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_command())

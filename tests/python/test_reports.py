@@ -12,9 +12,11 @@ import os
 import random
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -254,6 +256,23 @@ def test_report_is_atomic(report, results_file, tmp_path):
         build_report([results_file, garbage], report)
     assert {f: (report / f).stat().st_mtime_ns for f in os.listdir(report)} == before  # the old report untouched
     assert not [f for f in os.listdir(report.parent) if f.startswith(".report")]  # no temporary folder left
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_leaves_the_old_report_and_no_temporary_folder(report, results_file, tmp_path, sig):
+    out = tmp_path / "report"
+    shutil.copytree(report, out)
+    before = sorted(os.listdir(out))
+    build = subprocess.Popen([sys.executable, "-m", "reports", "build", results_file, "--out", out], cwd=REPO,
+                             stderr=subprocess.PIPE, text=True,
+                             preexec_fn=lambda: signal.signal(sig, signal.SIG_DFL))
+    while not [f for f in os.listdir(tmp_path) if f.startswith(".report.tmp-")]:  # the plots have begun
+        assert build.poll() is None, build.stderr.read()
+        time.sleep(0.05)
+    build.send_signal(sig)
+    _, stderr = build.communicate(timeout=60)
+    assert build.returncode == -sig and "Traceback" not in stderr, stderr
+    assert sorted(os.listdir(tmp_path)) == ["report"] and sorted(os.listdir(out)) == before
 
 
 CHROMIUM = ["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
