@@ -13,7 +13,7 @@ import secrets
 import sqlite3
 import statistics
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from .compare import (Thresholds, counter_changes, counter_table, failure_list, failures, has_regression,
@@ -42,6 +42,12 @@ CREATE TABLE IF NOT EXISTS measurements (
     rays_per_second REAL,
     build_seconds REAL, memory_bytes REAL, error_rate REAL,
     PRIMARY KEY (run_id, benchmark, repetition)
+);
+CREATE TABLE IF NOT EXISTS run_meshes (  -- the file of each `mesh =` scene of a run
+    run_id INTEGER NOT NULL REFERENCES runs(id),
+    scene TEXT NOT NULL,
+    mesh_sha256 TEXT NOT NULL,
+    PRIMARY KEY (run_id, scene)
 );
 CREATE INDEX IF NOT EXISTS runs_by_machine ON runs (machine_fingerprint, date);
 """
@@ -159,6 +165,8 @@ def _insert(conn, db, results_path, results: Results, digest) -> int:
         (c["date"], c["machine_fingerprint"], c.get("cpu_model"), c.get("num_cpus"), c.get("memory_total"),
          c.get("os"), compiled_commit(c), c.get("sweep_sha256"), Path(results_path).name, digest),
     ).lastrowid
+    conn.executemany("INSERT INTO run_meshes (run_id, scene, mesh_sha256) VALUES (?, ?, ?)",
+                     [(run_id, scene, h) for scene, h in results.catalogue.mesh_files.items()])
     insert = f"INSERT INTO measurements ({', '.join(COLUMNS)}) VALUES ({', '.join('?' * len(COLUMNS))})"
     for b in results.benchmarks:
         for i, rep in enumerate(b.repetitions):
@@ -184,6 +192,12 @@ def _repetitions(conn, run_id) -> dict[str, list[dict]]:
         rep = dict(zip(COLUMNS, row))
         out.setdefault(rep["benchmark"], []).append(rep)
     return out
+
+
+def _mesh_files(conn, run_id) -> dict[str, str]:
+    """{scene: SHA-256 of its `mesh =` file} of a run (none for a run added
+    before they were recorded)."""
+    return dict(conn.execute("SELECT scene, mesh_sha256 FROM run_meshes WHERE run_id = ?", (run_id,)).fetchall())
 
 
 def _medians(repetitions: list[dict]) -> dict:
@@ -216,6 +230,7 @@ class Check:
     verdicts: list  # speed verdicts
     changes: list  # counter changes
     short: int  # benchmarks in too few earlier runs for a speed verdict
+    other_mesh: dict = field(default_factory=dict)  # scene -> earlier runs left out: another mesh file there
 
     @property
     def flagged(self):
@@ -251,6 +266,7 @@ def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO,
             earlier = [r for r in _runs(conn, machine) if this is None or r[0] != this[0]]
             earlier = [r for r in earlier if (r[1], r[0]) < (date, this[0] if this else float("inf"))][-window:]
             window_reps = [_repetitions(conn, r[0]) for r in earlier]
+            window_meshes = [_mesh_files(conn, r[0]) for r in earlier]
         finally:
             conn.close()
     check = Check(results, earlier, [], failures(results.failed, {n for run in window_reps for n in run}), 0)
@@ -258,11 +274,17 @@ def check_run(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO,
         return check
     matched = 0
     for b in results.benchmarks:
-        v, c = judge_against_window(b.name, b.repetitions, window_reps, metric, thresholds)
+        # A scene whose mesh file changed under the same name is another
+        # scene: judged only against the runs that had this file.
+        mine = results.catalogue.mesh_files.get(b.base_scene)
+        window = [run for run, meshes in zip(window_reps, window_meshes) if meshes.get(b.base_scene, mine) == mine]
+        if len(window) < len(window_reps):
+            check.other_mesh[b.base_scene] = len(window_reps) - len(window)
+        v, c = judge_against_window(b.name, b.repetitions, window, metric, thresholds)
         if b.name in again:
-            v, c_again = judge_against_window(b.name, again[b.name].repetitions, window_reps, metric, thresholds)
+            v, c_again = judge_against_window(b.name, again[b.name].repetitions, window, metric, thresholds)
             c = [x for x in c if x.counter not in REMEASURABLE] + [x for x in c_again if x.counter in REMEASURABLE]
-        runs_with_it = sum(b.name in run for run in window_reps)
+        runs_with_it = sum(b.name in run for run in window)
         matched += runs_with_it > 0
         check.short += 0 < runs_with_it < thresholds.history_runs
         check.verdicts += [v] if v else []
@@ -303,6 +325,9 @@ def check(results_path, db, window=10, thresholds=Thresholds(), metric=AUTO, sus
     out = [f"{results_path} against {len(c.earlier)} earlier run(s) on machine {machine} "
            f"({c.earlier[0][1]} .. {c.earlier[-1][1]}): {len(c.verdicts)} benchmarks compared on speed "
            f"(metric {metric}: {', '.join(sorted({v.metric for v in c.verdicts})) or 'none recorded'})."]
+    for scene, left_out in sorted(c.other_mesh.items()):
+        out.append(f"Warning: scene '{scene}' is another mesh file than in {left_out} of the earlier run(s): its "
+                   "benchmarks were judged only against the runs with the same file.")
     if c.short:
         out.append(f"{c.short} benchmark(s) are in fewer than {thresholds.history_runs} earlier runs: their speed is "
                    "not judged until the history shows its own run-to-run spread (wrong answers, build time and "

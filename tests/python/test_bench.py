@@ -521,3 +521,10 @@ def test_a_replaced_mesh_file_is_another_scene_to_compare(cli, tmp_path):
     assert "scene 'file' is another mesh file in the two runs" in r.stdout, r.stdout
     compared = [line for line in r.stdout.splitlines() if line.startswith("| ") and "/random/" in line]
     assert compared and all(line.startswith("| ball/") for line in compared), r.stdout
+    # The history keeps each run's mesh files: the torus is judged against
+    # no run of the sphere (its memory alone would be a regression).
+    db = tmp_path / "history.sqlite"
+    reports_cli("history", "add", runs[0], "--db", db)
+    r = reports_cli("history", "check", runs[1], "--db", db, ok=False)
+    assert "scene 'file' is another mesh file than in 1 of the earlier run(s)" in r.stdout, r.stdout
+    assert r.returncode == 0 and "| file/" not in r.stdout, r.stdout
