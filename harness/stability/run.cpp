@@ -78,21 +78,6 @@ Reference reference_for(const StabilityCase& c, Tracer& tracer) {
     return ref;
 }
 
-/// How far the hit point lies from the reference's, in float ulps of the
-/// largest coordinate of the ray's origin and the reference hit point: a
-/// float kernel computes with both, so it cannot place the point closer than
-/// that. In ulps of t itself a ray starting on the triangle (reference t = 0,
-/// whose ulp is a denormal 1e-45) read as 1e28 ulps for a hit one rounding
-/// away.
-double t_error_ulps(const Ray& ray, float t, float reference) {
-    const Vec3d o(ray.org), d(ray.dir);
-    const double scale = std::max({max_component(abs(o)), max_component(abs(o + d * double(reference))),
-                                   double(std::numeric_limits<float>::min())});
-    const float at = float(scale);
-    const double ulp = double(std::nextafter(at, INFINITY)) - double(at);
-    return std::abs(double(t) - double(reference)) * length(d) / ulp;
-}
-
 bool same_answer(const Hit& a, const Hit& b) {
     return a.found() == b.found() && (!a.found() || (a.prim == b.prim && a.t == b.t));
 }
@@ -165,6 +150,15 @@ CaseReport run_case(const CaseInfo& info, const std::vector<std::string>& config
 }
 
 }  // namespace
+
+double t_error_ulps(const Ray& ray, float t, float reference) {
+    const Vec3d o(ray.org), d(ray.dir);
+    const double scale = std::max({max_component(abs(o)), max_component(abs(o + d * double(reference))),
+                                   double(std::numeric_limits<float>::min())});
+    const float at = float(scale);
+    const double ulp = double(std::nextafter(at, INFINITY)) - double(at);
+    return std::abs(double(t) - double(reference)) * length(d) / ulp;
+}
 
 std::vector<std::string> default_stability_configurations() {
     std::vector<std::string> out;

@@ -16,6 +16,14 @@ namespace raybench {
 /// robust on every instruction set this CPU has (native first), and CGAL.
 std::vector<std::string> default_stability_configurations();
 
+/// How far the hit point at `t` lies from the reference's, in float ulps of
+/// the largest coordinate of the ray's origin and the reference hit point: a
+/// float kernel computes with both, so it cannot place the point closer than
+/// that. In ulps of t itself a ray starting on the triangle (reference t = 0,
+/// whose ulp is a denormal 1e-45) read as 1e28 ulps for a hit one rounding
+/// away.
+double t_error_ulps(const Ray& ray, float t, float reference);
+
 /// What one configuration did on one case.
 struct CaseOutcome {
     std::string configuration;  ///< as given

@@ -6,6 +6,7 @@
 // ends are included).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iterator>
 #include <map>
 #include <set>
@@ -32,6 +33,21 @@ const CaseReport& case_report(const std::string& id) {
     for (const CaseReport& c : small_report().cases)
         if (c.info->id == id) return c;
     throw std::runtime_error("no case " + id);
+}
+
+TEST(Stability, TheHitPointErrorIsInFloatUlpsOfTheLargestCoordinate) {
+    const float next_to_one = std::nextafter(1.0f, 2.0f);  // 1 + 2^-23
+    // One ulp of 1 along a unit direction; along a direction of length 2 the
+    // point (0, 2, 0) is one ulp of 2 away.
+    EXPECT_EQ(t_error_ulps(Ray{{0, 0, 0}, {1, 0, 0}}, next_to_one, 1), 1);
+    EXPECT_EQ(t_error_ulps(Ray{{0, 0, 0}, {0, 2, 0}}, next_to_one, 1), 1);
+    // The origin counts as much as the hit point: from x = -4 to x = 4,
+    // 2^-20 is two ulps of 4.
+    EXPECT_EQ(t_error_ulps(Ray{{-4, 0, 0}, {1, 0, 0}}, 8 + std::ldexp(1.0f, -20), 8), 2);
+    // A ray starting on the triangle (reference t = 0) at x = 1000, whose
+    // ulp is 2^-14: one ulp there, where ulps of t would count 1e28.
+    EXPECT_EQ(t_error_ulps(Ray{{1000, 0, 0}, {0, 0, 1}}, std::ldexp(1.0f, -14), 0), 1);
+    EXPECT_EQ(t_error_ulps(Ray{{1, 2, 3}, {0, 0, 1}}, 5, 5), 0);
 }
 
 TEST(Stability, EveryCaseRunsOnEveryConfiguration) {
