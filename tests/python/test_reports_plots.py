@@ -266,11 +266,16 @@ def test_a_real_tradeoff_sweep_shows_a_front_for_every_scene(cli, tmp_path):
     fig.savefig(io.BytesIO(), dpi=60)
     panels = {ax.get_title().split(",")[0]: ax for ax in fig.axes if ax.get_visible()}
     assert sorted(panels) == ["bumpy", "sphere-inside"]  # bumpy@0.5 and bumpy@0.1 in bumpy's panel
+    on_front = set()  # the colours of the configurations on a front: which they are depends on the timings
     for scene, ax in panels.items():
         got = {ln.get_label(): ln for ln in ax.get_lines() if not ln.get_label().startswith("_")}
         front = got.pop("Pareto front")
         assert len(front.get_xdata()) >= 1 and len(got) == (15 if scene == "bumpy" else 5), sorted(got)
         assert_whole_markers_inside(fig, ax, got.values())
+        corners = set(zip(front.get_xdata(), front.get_ydata()))
+        on_front |= {to_hex(ln.get_color()) for ln in got.values()
+                     if corners & set(zip(ln.get_xdata(), ln.get_ydata()))}
+    assert on_front
     report = build_report([results], tmp_path / "report")
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
     chromium(f"--screenshot={SCREENSHOTS / 'tradeoff-report.png'}", "--window-size=1280,3000",
@@ -281,8 +286,8 @@ def test_a_real_tradeoff_sweep_shows_a_front_for_every_scene(cli, tmp_path):
                      "style=\"width:1280px\"></body>")
     shot = SCREENSHOTS / "tradeoff-front.png"
     chromium(f"--screenshot={shot}", "--window-size=1280,1000", alone.as_uri())
-    for family in ("bvh", "embree"):  # filled on the front in both scenes
-        assert colour_pixels(shot, COLORS[LEGACY_FAMILIES.index(family)]) > 100, family
+    for colour in on_front:  # filled on the front, not faded: a legend's dot is about 35 pixels, a marker 50
+        assert colour_pixels(shot, colour) > 60, colour
 
 
 def test_break_even_crosses_only_where_a_sah_build_pays(noisy, drawn, tmp_path):
