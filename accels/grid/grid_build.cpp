@@ -265,14 +265,30 @@ GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
     };
     if (least > double(max_grid_references)) throw too_many();
 
-    // Pass 1: count the references of each cell.
+    // Pass 1: each triangle's cells, found once (the overlap tests are what
+    // the build spends its time on), counted per cell. A triangle equal to
+    // the one before it (a face repeated in the file) takes its cells
+    // without testing: coincident triangles cost a copy each.
     g.offsets.assign(cells + 1, 0);
-    std::uint64_t total = 0;
-    for (std::uint32_t id : ids)
-        assign.for_each_cell(mesh.triangle(id), [&](std::uint32_t c) {
+    std::vector<std::uint32_t> first_cell(ids.size() + 1), cell_list;
+    cell_list.reserve(std::size_t(least));
+    Triangle previous{};
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+        const Triangle tri = mesh.triangle(ids[i]);
+        first_cell[i] = std::uint32_t(cell_list.size());
+        const auto add = [&](std::uint32_t c) {
+            if (cell_list.size() >= max_grid_references) throw too_many();  // stops a quadratic count early
             ++g.offsets[c];
-            if (++total > max_grid_references) throw too_many();  // stops a quadratic count early
-        });
+            cell_list.push_back(c);
+        };
+        if (i > 0 && tri.p0 == previous.p0 && tri.p1 == previous.p1 && tri.p2 == previous.p2)
+            for (std::uint32_t k = first_cell[i - 1]; k < first_cell[i]; ++k) add(cell_list[k]);
+        else
+            assign.for_each_cell(tri, add);
+        previous = tri;
+    }
+    const std::size_t total = cell_list.size();
+    first_cell[ids.size()] = std::uint32_t(total);
 
     // Prefix sum: offsets[c] becomes the end of cell c.
     std::uint32_t end = 0;
@@ -287,13 +303,13 @@ GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
                         "; use a smaller 'res' or 'lambda', or another structure");
     g.prims.resize(total);
     g.tris.resize(total);
-    for (auto it = ids.rbegin(); it != ids.rend(); ++it) {
-        const Triangle tri = mesh.triangle(*it);
-        assign.for_each_cell(tri, [&](std::uint32_t c) {
-            const std::uint32_t slot = --g.offsets[c];
-            g.prims[slot] = *it;
+    for (std::size_t i = ids.size(); i-- > 0;) {
+        const Triangle tri = mesh.triangle(ids[i]);
+        for (std::uint32_t k = first_cell[i]; k < first_cell[i + 1]; ++k) {
+            const std::uint32_t slot = --g.offsets[cell_list[k]];
+            g.prims[slot] = ids[i];
             g.tris[slot] = tri;
-        });
+        }
     }
     return g;
 }
