@@ -26,6 +26,10 @@ option(RAYBENCH_WITH_CGAL "Compile in CGAL's AABB_tree as the accelerator `cgal`
 option(RAYBENCH_FUZZ "Build the readers' libFuzzer targets (tests/fuzz; needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# Below AVX (the sanitizer build's x86-64-v2), 8-lane vectors are passed in
+# memory; the compilers warn that this ABI differs from an AVX build's. Every
+# such function is inline in one build, so no two ABIs ever meet.
+add_compile_options(-Wno-psabi)
 # No fused multiply-add contraction: with -march=native GCC would otherwise
 # fuse `a*b - c*d` into fma(a, b, -c*d), which rounds the two products
 # differently, so the watertight kernel's edge function of a shared edge is

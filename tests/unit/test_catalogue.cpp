@@ -354,12 +354,16 @@ TEST(Catalogue, BadParametersNameTheProblem) {
     const std::string ring = error_of<GeneratorError>([] { generate("torus", 100, 1, {{"minor", "2"}}); });
     EXPECT_NE(ring.find("minor=2"), std::string::npos) << ring;
     EXPECT_NE(ring.find("major=1"), std::string::npos) << ring;
-    for (const auto& [name, key, value] : std::vector<std::tuple<std::string, std::string, std::string>>{
+    struct BadParameter {
+        std::string generator, key, value;
+    };
+    for (const BadParameter& bad : std::vector<BadParameter>{
              {"clusters", "clusters", "0"}, {"clusters", "spread", "-1"}, {"slivers", "aspect", "0.5"},
              {"coplanar", "copies", "100"}, {"plane", "jitter", "0.5"}, {"teapot-stadium", "room", "x"}}) {
-        const std::string message = error_of<GeneratorError>([&] { generate(name, 100, 1, {{key, value}}); });
-        EXPECT_NE(message.find(name), std::string::npos) << message;
-        EXPECT_NE(message.find("bad value '" + value + "' for '" + key + "'"), std::string::npos) << message;
+        const std::string message =
+            error_of<GeneratorError>([&] { generate(bad.generator, 100, 1, {{bad.key, bad.value}}); });
+        EXPECT_NE(message.find(bad.generator), std::string::npos) << message;
+        EXPECT_NE(message.find("bad value '" + bad.value + "' for '" + bad.key + "'"), std::string::npos) << message;
     }
     const std::string unknown = error_of<GeneratorError>([] { generate("menger", 100, 1, {{"level", "2"}}); });
     EXPECT_NE(unknown.find("level"), std::string::npos) << unknown;

@@ -244,10 +244,11 @@ TEST(Generators, RejectBadRequestsNamingTheProblem) {
     for (const char* expected : {"radius", "roughness", "height", "scale", "offset", "degenerate"})
         EXPECT_NE(key.find(expected), std::string::npos) << key;
 
-    for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
+    for (const auto& kv : std::vector<std::pair<std::string, std::string>>{
              {"scale", "abc"}, {"scale", "1.5x"}, {"offset", ""}, {"bumps", "nan"}, {"radius", "inf"},
              {"scale", "-1"}, {"scale", "0"}, {"offset", "2e7"}, {"degenerate", "1.01"}, {"bumps", "0.9"}}) {
-        const std::string message = error_of<GeneratorError>([&] { generate("sphere", 100, 1, {{k, v}}); });
+        const auto& [k, v] = kv;  // clang before 16 cannot capture a structured binding: the lambda takes kv
+        const std::string message = error_of<GeneratorError>([&] { generate("sphere", 100, 1, {kv}); });
         // The one wording of every parameter schema (accels/core/params.h).
         EXPECT_NE(message.find("generator 'sphere': bad value '" + v + "' for '" + k + "'"), std::string::npos)
             << message;
