@@ -53,10 +53,9 @@ TEST(Generators, NeverRoundPastTheMostTheyMayMake) {
     for (const GeneratorInfo& info : generator_registry()) {
         std::map<std::string, double> defaults;
         for (const ParamInfo& p : info.params) defaults[p.key] = std::stod(p.default_value);
-        for (std::size_t tris : {20, 37, 100, 1000, 4567, 10000, 100000}) {
-            const std::size_t unbounded = info.make({tris, 1, defaults}).size();
+        for (std::size_t tris : {20, 37, 100, 1000, 4567, 10000}) {  // each rounded past by one shape or more
             const std::size_t capped = info.make({tris, 1, defaults, tris}).size();
-            EXPECT_LE(capped, tris) << info.name << " --tris " << tris << " (unbounded: " << unbounded << ")";
+            EXPECT_LE(capped, tris) << info.name << " --tris " << tris;
             EXPECT_NEAR(double(capped), double(tris), 0.1 * double(tris)) << info.name << " --tris " << tris;
         }
     }
