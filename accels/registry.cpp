@@ -1,5 +1,8 @@
 // The table of every structure raybench knows, and the one place a spec turns
 // into a built accelerator.
+#include <tbb/task_arena.h>
+
+#include <algorithm>
 #include <chrono>
 
 #include "accels/accelerator.h"
@@ -79,8 +82,13 @@ std::unique_ptr<Accelerator> make_accelerator(const std::string& text, const Mes
     const Spec spec = parse_spec(text);
     for (const AcceleratorInfo& info : accelerator_registry()) {
         if (info.name != spec.name()) continue;
+        // The build runs in an arena of the run's threads: the in-house
+        // builders' TBB tasks use that many and no more (one: the calling
+        // thread alone). Embree builds in its device's own arena, as large.
+        tbb::task_arena arena(std::max(options.threads, 1));
         const auto start = std::chrono::steady_clock::now();
-        std::unique_ptr<Accelerator> accel = info.make(spec, mesh, options);
+        std::unique_ptr<Accelerator> accel;
+        arena.execute([&] { accel = info.make(spec, mesh, options); });
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         // A structure that times its own build (Embree: without the geometry
         // upload) keeps its figure; otherwise the whole construction counts.

@@ -39,7 +39,8 @@ private:
 };
 
 /// What a build may use besides the mesh and the spec: the run's thread count
-/// (Embree sizes its device by it; the in-house builders are single-threaded).
+/// (make_accelerator builds in a TBB arena of that many threads, and Embree
+/// sizes its device by it).
 struct BuildOptions {
     int threads = 1;
 };

@@ -68,7 +68,7 @@ COUNTERS = {
     "steal_fraction": "share of the machine's CPU time stolen by the hypervisor during the repetition",
     "rays": "rays in the scene's ray set",
     "triangles": "triangles of the mesh traced (of the simplified mesh for scene@ratio)",
-    "threads": "tracing threads",
+    "threads": "tracing and build threads",
     "build_seconds": "median build time (s)",
     "memory_bytes": "everything the structure keeps: structure_bytes + geometry_bytes",
     "structure_bytes": "the structure alone",

@@ -3,52 +3,60 @@
 // equal slices per axis, the primitives are counted and bounded per slice in
 // one pass, and the bins-1 planes between slices are the candidate splits.
 #include <limits>
+#include <memory>
 
 #include "accels/bvh/top_down.h"
 
 namespace raybench {
 namespace {
 
+using bvh_build::corners;
+using bvh_build::Lanes3;
+
+
 class BinnedSahSplitter {
 public:
     BinnedSahSplitter(std::vector<PrimRef>& refs, std::uint32_t bins, std::uint32_t block)
-        : refs_(refs), bins_(bins), block_(block), right_area_(bins), right_count_(bins) {
-        for (auto& axis_bins : bin_) axis_bins.resize(bins);
-    }
+        : refs_(refs), bins_(bins), block_(block) {}
 
-    std::optional<std::uint32_t> split(std::uint32_t begin, std::uint32_t end, const bvh_build::NodeBounds& b,
-                                       bool may_stop) {
+    std::optional<bvh_build::Cut> split(std::uint32_t begin, std::uint32_t end, const bvh_build::NodeBounds& b,
+                                        bool may_stop) {
         const Binning binning(b.centroids, bins_);
-        for (auto& axis_bins : bin_) std::fill(axis_bins.begin(), axis_bins.end(), Bin{});
-        for (std::uint32_t i = begin; i < end; ++i)
-            for (int axis = 0; axis < 3; ++axis) {
-                Bin& bin = bin_[axis][binning.bin_of(refs_[i], axis)];
-                bin.bounds.extend(refs_[i].bounds);
-                ++bin.count;
-            }
+        Bins bins(bins_);
+        bvh_build::reduce_range(
+            begin, end, bins, [&](std::uint32_t from, std::uint32_t to, Bins& into) { into.add(refs_, from, to, binning); },
+            [](Bins x, const Bins& y) {
+                x.merge(y);
+                return x;
+            });
 
         float best_cost = std::numeric_limits<float>::infinity();
         int best_axis = -1;
         std::uint32_t best_bin = 0;
+        float right_area[max_bins];
+        std::uint32_t right_count[max_bins];
         for (int axis = 0; axis < 3; ++axis) {
             if (!binning.can_split(axis)) continue;
+            const Bin* bin = bins.axis[axis];
+            const std::uint32_t* bin_count = bins.count[axis];
             // Right to left: the side right of plane i holds bins [i, bins).
-            AABB right;
+            // An empty side's area is never read.
+            Bin right = Bin::empty();
             std::uint32_t count = 0;
             for (std::uint32_t i = bins_ - 1; i > 0; --i) {
-                right.extend(bin_[axis][i].bounds);
-                count += bin_[axis][i].count;
-                right_area_[i] = right.half_area();
-                right_count_[i] = count;
+                right.extend(bin[i]);
+                count += bin_count[i];
+                right_area[i] = right.half_area();
+                right_count[i] = count;
             }
-            AABB left;
+            Bin left = Bin::empty();
             count = 0;
             for (std::uint32_t i = 1; i < bins_; ++i) {
-                left.extend(bin_[axis][i - 1].bounds);
-                count += bin_[axis][i - 1].count;
-                if (count == 0 || right_count_[i] == 0) continue;
+                left.extend(bin[i - 1]);
+                count += bin_count[i - 1];
+                if (count == 0 || right_count[i] == 0) continue;
                 const float cost = left.half_area() * bvh_build::leaf_blocks(count, block_) +
-                                   right_area_[i] * bvh_build::leaf_blocks(right_count_[i], block_);
+                                   right_area[i] * bvh_build::leaf_blocks(right_count[i], block_);
                 if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = i;
             }
         }
@@ -57,10 +65,21 @@ public:
             bvh_build::leaf_is_cheaper(b.bounds.half_area(), best_cost, bvh_build::leaf_blocks(end - begin, block_)))
             return std::nullopt;
 
-        const auto cut = std::partition(refs_.begin() + begin, refs_.begin() + end, [&](const PrimRef& r) {
-            return binning.bin_of(r, best_axis) < best_bin;
-        });
-        return std::uint32_t(cut - refs_.begin());
+        // std::partition's swaps, so the same order, gathering each side's
+        // bounds on the way.
+        const auto goes_left = [&](const PrimRef& r) { return binning.bin_of(r, best_axis) < best_bin; };
+        bvh_build::BoundsInLanes sides[2];
+        PrimRef *first = refs_.data() + begin, *last = refs_.data() + end;
+        while (true) {
+            while (first != last && goes_left(*first)) sides[0].add(*first++);
+            while (first != last && !goes_left(*(last - 1))) sides[1].add(*--last);
+            if (first == last) break;
+            std::swap(*first, *(last - 1));
+            sides[0].add(*first++);
+            sides[1].add(*--last);
+        }
+        return bvh_build::Cut{std::uint32_t(first - refs_.data()),
+                              std::array{sides[0].node_bounds(), sides[1].node_bounds()}};
     }
 
     std::uint32_t median(std::uint32_t begin, std::uint32_t end, const bvh_build::NodeBounds& b) {
@@ -68,32 +87,108 @@ public:
     }
 
 private:
+    static constexpr std::uint32_t max_bins = 256;  ///< bvh_params' bound on `bins`
+
+    /// The box of a bin's primitives, in lanes; min and max as AABB::extend
+    /// takes them, so the boxes and areas are those of the scalar AABB.
     struct Bin {
-        AABB bounds;
-        std::uint32_t count = 0;
+        Lanes3 lo, hi;
+
+        static Bin empty() {
+            const float inf = std::numeric_limits<float>::infinity();
+            return {Lanes3{inf, inf, inf, 0}, Lanes3{-inf, -inf, -inf, 0}};
+        }
+        void extend(Lanes3 plo, Lanes3 phi) {
+            lo = plo < lo ? plo : lo;
+            hi = hi < phi ? phi : hi;
+        }
+        void extend(const Bin& b) { extend(b.lo, b.hi); }
+        float half_area() const {
+            const Lanes3 e = hi - lo;
+            return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
+        }
     };
 
     /// The map from a centroid to its bin (Wald 2007, eq. 1): the same
-    /// expression serves counting and partitioning, so both agree exactly.
+    /// expression, lane by lane, serves counting and partitioning, so both
+    /// agree exactly.
     struct Binning {
-        Vec3f lo, scale;
+        Lanes3 lo, scale;
         std::uint32_t last;
-        Binning(const AABB& centroids, std::uint32_t bins) : lo(centroids.lo), last(bins - 1) {
+        Binning(const AABB& centroids, std::uint32_t bins) : last(bins - 1) {
             const Vec3f extent = centroids.extent();
-            // (1 - eps) keeps the largest centroid in the last bin.
-            for (int a = 0; a < 3; ++a) scale[a] = extent[a] > 0 ? float(bins) * (1 - 1e-6f) / extent[a] : 0.0f;
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = centroids.lo[a];
+                // (1 - eps) keeps the largest centroid in the last bin.
+                scale[a] = extent[a] > 0 ? float(bins) * (1 - 1e-6f) / extent[a] : 0.0f;
+            }
+            lo[3] = scale[3] = 0;
         }
         bool can_split(int axis) const { return scale[axis] > 0; }
         std::uint32_t bin_of(const PrimRef& r, int axis) const {
             return std::min(last, std::uint32_t((r.centroid(axis) - lo[axis]) * scale[axis]));
         }
+        /// bin_of on all three axes at once.
+        LanesOf<4>::bits bins_of(Lanes3 plo, Lanes3 phi) const {
+            const Lanes3 centroid = (plo + phi) * 0.5f;
+            const LanesOf<4>::bits bin = __builtin_convertvector((centroid - lo) * scale, LanesOf<4>::bits);
+            const LanesOf<4>::bits top = LanesOf<4>::bits{} + std::int32_t(last);
+            return bin < top ? bin : top;
+        }
+    };
+
+    /// One node's bins, on the stack of the task splitting it: only the first
+    /// `used` of each axis are set (the union leaves the rest unconstructed).
+    struct Bins {
+        std::uint32_t used;
+        union {
+            Bin axis[3][max_bins];
+        };
+        std::uint32_t count[3][max_bins];
+
+        explicit Bins(std::uint32_t bins) : used(bins) {
+            for (int a = 0; a < 3; ++a) {
+                std::uninitialized_fill_n(axis[a], used, Bin::empty());
+                std::fill_n(count[a], used, 0u);
+            }
+        }
+        // The parallel binning copies them per chunk: the used bins only.
+        Bins(const Bins& other) : used(other.used) { copy(other); }
+        Bins& operator=(const Bins& other) {
+            used = other.used;
+            copy(other);
+            return *this;
+        }
+        void add(std::span<const PrimRef> refs, std::uint32_t begin, std::uint32_t end, const Binning& binning) {
+            for (std::uint32_t i = begin; i < end; ++i) {
+                Lanes3 lo, hi;
+                corners(refs[i], lo, hi);
+                const LanesOf<4>::bits bin = binning.bins_of(lo, hi);
+                for (int a = 0; a < 3; ++a) {
+                    axis[a][bin[a]].extend(lo, hi);
+                    ++count[a][bin[a]];
+                }
+            }
+        }
+        void merge(const Bins& other) {
+            for (int a = 0; a < 3; ++a)
+                for (std::uint32_t i = 0; i < used; ++i) {
+                    axis[a][i].extend(other.axis[a][i]);
+                    count[a][i] += other.count[a][i];
+                }
+        }
+
+    private:
+        void copy(const Bins& other) {
+            for (int a = 0; a < 3; ++a) {
+                std::uninitialized_copy_n(other.axis[a], used, axis[a]);
+                std::copy_n(other.count[a], used, count[a]);
+            }
+        }
     };
 
     std::vector<PrimRef>& refs_;
-    std::uint32_t bins_, block_;
-    std::vector<Bin> bin_[3];
-    std::vector<float> right_area_;
-    std::vector<std::uint32_t> right_count_;
+    const std::uint32_t bins_, block_;
 };
 
 }  // namespace

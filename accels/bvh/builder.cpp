@@ -2,13 +2,19 @@
 // every BVH reports of its tree.
 #include "accels/bvh/builder.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "accels/core/mesh.h"
 
 namespace raybench {
 
 std::vector<PrimRef> prim_refs(const Mesh& mesh) {
-    std::vector<PrimRef> refs;
-    for (std::uint32_t id : mesh.hittable_triangles()) refs.push_back({mesh.triangle(id).bounds(), id});
+    const std::vector<std::uint32_t> ids = mesh.hittable_triangles();
+    std::vector<PrimRef> refs(ids.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) refs[i] = {mesh.triangle(ids[i]).bounds(), ids[i]};
+    });
     return refs;
 }
 

@@ -8,10 +8,10 @@ class MedianSplitter {
 public:
     explicit MedianSplitter(std::vector<PrimRef>& refs) : refs_(refs) {}
 
-    std::optional<std::uint32_t> split(std::uint32_t begin, std::uint32_t end, const bvh_build::NodeBounds& b,
-                                       bool may_stop) {
+    std::optional<bvh_build::Cut> split(std::uint32_t begin, std::uint32_t end, const bvh_build::NodeBounds& b,
+                                        bool may_stop) {
         if (may_stop) return std::nullopt;
-        return median(begin, end, b);
+        return bvh_build::Cut{median(begin, end, b)};
     }
     std::uint32_t median(std::uint32_t begin, std::uint32_t end, const bvh_build::NodeBounds& b) {
         return bvh_build::median_partition(refs_, begin, end, b);

@@ -27,8 +27,8 @@ public:
         }
     }
 
-    std::optional<std::uint32_t> split(std::uint32_t begin, std::uint32_t end, const bvh_build::NodeBounds& b,
-                                       bool may_stop) {
+    std::optional<bvh_build::Cut> split(std::uint32_t begin, std::uint32_t end, const bvh_build::NodeBounds& b,
+                                        bool may_stop) {
         float best_cost = std::numeric_limits<float>::infinity();
         int best_axis = 0;
         std::uint32_t best_cut = begin + 1;
@@ -51,8 +51,7 @@ public:
         if (may_stop &&
             bvh_build::leaf_is_cheaper(b.bounds.half_area(), best_cost, bvh_build::leaf_blocks(end - begin, block_)))
             return std::nullopt;
-        split_at(best_axis, begin, best_cut, end);
-        return best_cut;
+        return bvh_build::Cut{best_cut, split_at(best_axis, begin, best_cut, end)};
     }
 
     std::uint32_t median(std::uint32_t begin, std::uint32_t end, const bvh_build::NodeBounds& b) {
@@ -64,8 +63,9 @@ public:
 private:
     /// Sends the first `cut - begin` primitives in `axis` order left: the two
     /// other orders are partitioned stably, and refs[begin, end) is rewritten
-    /// in `axis` order so the builder sees the same sets.
-    void split_at(int axis, std::uint32_t begin, std::uint32_t cut, std::uint32_t end) {
+    /// in `axis` order so the builder sees the same sets. Returns the bounds
+    /// of the two sides.
+    std::array<bvh_build::NodeBounds, 2> split_at(int axis, std::uint32_t begin, std::uint32_t cut, std::uint32_t end) {
         const std::vector<std::uint32_t>& by_axis = sorted_[axis];
         for (std::uint32_t i = begin; i < end; ++i) is_left_[by_axis[i]] = i < cut;
         for (int other = 0; other < 3; ++other) {
@@ -76,7 +76,12 @@ private:
                 scratch_[is_left_[order[i]] ? left++ : right++] = order[i];
             std::copy(scratch_.begin() + begin, scratch_.begin() + end, order.begin() + begin);
         }
-        for (std::uint32_t i = begin; i < end; ++i) refs_[i] = original_[by_axis[i]];
+        bvh_build::BoundsInLanes sides[2];
+        for (std::uint32_t i = begin; i < end; ++i) {
+            refs_[i] = original_[by_axis[i]];
+            sides[i >= cut].add(refs_[i]);
+        }
+        return {sides[0].node_bounds(), sides[1].node_bounds()};
     }
 
     std::vector<PrimRef>& refs_;

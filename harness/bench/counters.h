@@ -24,7 +24,7 @@ inline constexpr CounterInfo load_average{"load_average", "—", "the machine's 
 inline constexpr CounterInfo steal_fraction{"steal_fraction", "—", "share of the machine's CPU time stolen by the hypervisor during the repetition"};
 inline constexpr CounterInfo rays{"rays", "rays", "rays in the scene's ray set"};
 inline constexpr CounterInfo triangles{"triangles", "triangles", "triangles of the mesh traced"};
-inline constexpr CounterInfo threads{"threads", "threads", "tracing threads"};
+inline constexpr CounterInfo threads{"threads", "threads", "tracing and build threads"};
 inline constexpr CounterInfo build_seconds{"build_seconds", "s", "median build time"};
 inline constexpr CounterInfo memory_bytes{"memory_bytes", "bytes", "structure_bytes + geometry_bytes"};
 inline constexpr CounterInfo structure_bytes{"structure_bytes", "bytes", "the structure alone"};

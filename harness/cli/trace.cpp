@@ -84,7 +84,7 @@ void add_trace(CLI::App& app) {
         CLI::IsMember({"closest", "any"}));
     cmd->add_option("--out", o->out, "output hits (.csv)")->required();
     cmd->add_option("--stats", o->stats, "also write build and trace figures as JSON");
-    cmd->add_option("--threads", o->threads, "tracing threads")->capture_default_str()->check(
+    cmd->add_option("--threads", o->threads, "tracing and build threads")->capture_default_str()->check(
         CLI::Range(1, 1024));
     cmd->callback([o] { run(*o); });
 }

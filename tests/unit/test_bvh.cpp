@@ -1,13 +1,18 @@
 // The BVHs: every builder, kernel and width against brute force, the edge
 // cases of the box test, and the structural invariants of the trees.
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_scheduler_observer.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
+#include <cstring>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <string_view>
+#include <thread>
 
 #include "accels/bvh/bvh.h"
 #include "accels/bvh/wide_bvh.h"
@@ -332,8 +337,9 @@ bool contains(const AABB& outer, const AABB& inner) {
 
 TEST_P(BvhStructure, TreeInvariants) {
     const auto& [mesh_name, split] = GetParam();
-    // A few degenerate triangles too: they must be left out and counted.
-    const Mesh mesh = generate(mesh_name, 2000, 11, {{"degenerate", "0.05"}});
+    // A few degenerate triangles too: they must be left out and counted. Over
+    // twice bvh_build::task_size, so subtrees built as tasks are laid out too.
+    const Mesh mesh = generate(mesh_name, 10000, 11, {{"degenerate", "0.05"}});
     ASSERT_GT(mesh.degenerate_count(), 0u);
     const int max_leaf = 3;
     const std::string spec = "bvh:split=" + split + ",leaf=" + std::to_string(max_leaf);
@@ -502,6 +508,67 @@ Mesh clustered(int clusters, int per_cluster, std::uint64_t seed) {
         }
     }
     return Mesh(std::move(v), std::move(t));
+}
+
+// ---------------------------------------------------------------------------
+// Parallel builds: the same tree whatever the threads.
+
+/// Counts the worker threads (not the caller) that enter an arena.
+class WorkerCount : public tbb::task_scheduler_observer {
+public:
+    explicit WorkerCount(tbb::task_arena& arena) : tbb::task_scheduler_observer(arena) { observe(true); }
+    ~WorkerCount() override { observe(false); }
+    void on_scheduler_entry(bool worker) override { workers += worker; }
+    std::atomic<int> workers = 0;
+};
+
+TEST(BvhParallelBuild, EveryBuilderMakesTheSameTreeBitForBitOnOneTwoAndFourThreads) {
+    // Over 7 times bvh_build::task_size: the top three levels split by tasks.
+    const Mesh mesh = generate("sphere", 30000, 12, {{"bumps", "0.05"}});
+    int workers = 0;
+    for (const std::string& split : splits) {
+        const std::string spec = "bvh:split=" + split;
+        std::vector<BuiltTree> trees;
+        for (int threads : {1, 2, 4}) {
+            tbb::task_arena arena(threads);
+            WorkerCount count(arena);
+            arena.execute([&] { trees.push_back(built_tree(mesh, spec)); });
+            if (threads == 1) {
+                EXPECT_EQ(count.workers, 0) << "an arena of one thread is the caller alone";
+            }
+            workers += count.workers;
+        }
+        for (std::size_t i = 1; i < trees.size(); ++i) {
+            ASSERT_EQ(trees[i].nodes.size(), trees[0].nodes.size()) << spec;
+            EXPECT_EQ(std::memcmp(trees[i].nodes.data(), trees[0].nodes.data(), trees[0].nodes.size() * sizeof(BvhNode)), 0)
+                << spec << ": nodes differ on " << (i == 1 ? 2 : 4) << " threads";
+            EXPECT_EQ(trees[i].order, trees[0].order) << spec;
+        }
+    }
+    // Otherwise the trees above could all have been built by one thread.
+    if (std::thread::hardware_concurrency() > 1) {
+        EXPECT_GT(workers, 0) << "no worker thread took part";
+    }
+}
+
+TEST(BvhParallelBuild, TheRunsThreadsChangeNoAnswerAndNoStatistic) {
+    const Mesh mesh = generate("soup", 20000, 13, {});
+    const std::vector<Ray> rays = random_rays(mesh, 2000, 14);
+    for (const std::string spec : {"bvh:split=sah-binned", "bvh:split=sah-sweep,width=4"}) {
+        const auto one = make_accelerator(spec, mesh, BuildOptions{1});
+        const auto two = make_accelerator(spec, mesh, BuildOptions{2});
+        expect_identical(answers(*one, rays), answers(*two, rays), rays, spec);
+        const BuildStats &a = one->stats(), &b = two->stats();
+        EXPECT_EQ(a.nodes, b.nodes) << spec;
+        EXPECT_EQ(a.leaves, b.leaves) << spec;
+        EXPECT_EQ(a.max_depth, b.max_depth) << spec;
+        EXPECT_EQ(a.sah_cost, b.sah_cost) << spec;
+        TraversalCounts ca, cb;
+        ASSERT_TRUE(one->count(rays, Query::closest, ca));
+        ASSERT_TRUE(two->count(rays, Query::closest, cb));
+        EXPECT_EQ(ca.nodes_visited, cb.nodes_visited) << spec;
+        EXPECT_EQ(ca.triangles_tested, cb.triangles_tested) << spec;
+    }
 }
 
 TEST(BvhSah, SahBuildersBeatTheMedianOnClusteredAndSoupMeshes) {
