@@ -2,6 +2,8 @@
 // Hierarchies", section 3): the centroid bounds of a node are cut into `bins`
 // equal slices per axis, the primitives are counted and bounded per slice in
 // one pass, and the bins-1 planes between slices are the candidate splits.
+#include <bit>
+#include <cstring>
 #include <limits>
 #include <memory>
 
@@ -12,7 +14,6 @@ namespace {
 
 using bvh_build::corners;
 using bvh_build::Lanes3;
-
 
 class BinnedSahSplitter {
 public:
@@ -30,36 +31,40 @@ public:
                 return x;
             });
 
-        float best_cost = std::numeric_limits<float>::infinity();
+        // The three axes' sweeps side by side, an axis a lane. Right to left
+        // first: the side right of plane i holds bins [i, bins). An empty
+        // side's area is never read.
+        Lanes3 right_area[max_bins];
+        Counts right_count[max_bins];
+        Bin right[3] = {Bin::empty(), Bin::empty(), Bin::empty()};
+        Counts count = {};
+        for (std::uint32_t i = bins_ - 1; i > 0; --i) {
+            for (int a = 0; a < 3; ++a) right[a].extend(bins.axis[a][i]);
+            count += bins.count_at(i);
+            right_area[i] = half_areas(right);
+            right_count[i] = count;
+        }
+        // Left to right, each lane keeping its first cheapest plane.
+        const float inf = std::numeric_limits<float>::infinity();
+        const Counts splittable = {-binning.can_split(0), -binning.can_split(1), -binning.can_split(2), 0};
+        Bin left[3] = {Bin::empty(), Bin::empty(), Bin::empty()};
+        Lanes3 lane_cost = {inf, inf, inf, inf};
+        Counts lane_bin = {};
+        count = Counts{};
+        for (std::uint32_t i = 1; i < bins_; ++i) {
+            for (int a = 0; a < 3; ++a) left[a].extend(bins.axis[a][i - 1]);
+            count += bins.count_at(i - 1);
+            const Lanes3 cost = half_areas(left) * blocks(count) + right_area[i] * blocks(right_count[i]);
+            const Counts better = splittable & (count != 0) & (right_count[i] != 0) & (cost < lane_cost);
+            lane_cost = better ? cost : lane_cost;
+            lane_bin = better ? Counts{} + std::int32_t(i) : lane_bin;
+        }
+        // The first axis of the cheapest: the order of a sweep axis by axis.
+        float best_cost = inf;
         int best_axis = -1;
         std::uint32_t best_bin = 0;
-        float right_area[max_bins];
-        std::uint32_t right_count[max_bins];
-        for (int axis = 0; axis < 3; ++axis) {
-            if (!binning.can_split(axis)) continue;
-            const Bin* bin = bins.axis[axis];
-            const std::uint32_t* bin_count = bins.count[axis];
-            // Right to left: the side right of plane i holds bins [i, bins).
-            // An empty side's area is never read.
-            Bin right = Bin::empty();
-            std::uint32_t count = 0;
-            for (std::uint32_t i = bins_ - 1; i > 0; --i) {
-                right.extend(bin[i]);
-                count += bin_count[i];
-                right_area[i] = right.half_area();
-                right_count[i] = count;
-            }
-            Bin left = Bin::empty();
-            count = 0;
-            for (std::uint32_t i = 1; i < bins_; ++i) {
-                left.extend(bin[i - 1]);
-                count += bin_count[i - 1];
-                if (count == 0 || right_count[i] == 0) continue;
-                const float cost = left.half_area() * bvh_build::leaf_blocks(count, block_) +
-                                   right_area[i] * bvh_build::leaf_blocks(right_count[i], block_);
-                if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = i;
-            }
-        }
+        for (int a = 0; a < 3; ++a)
+            if (lane_cost[a] < best_cost) best_cost = lane_cost[a], best_axis = a, best_bin = std::uint32_t(lane_bin[a]);
         if (best_axis < 0) return std::nullopt;  // all centroids coincide
         if (may_stop &&
             bvh_build::leaf_is_cheaper(b.bounds.half_area(), best_cost, bvh_build::leaf_blocks(end - begin, block_)))
@@ -89,6 +94,14 @@ public:
 private:
     static constexpr std::uint32_t max_bins = 256;  ///< bvh_params' bound on `bins`
 
+    /// Primitive counts, an axis a lane.
+    using Counts = LanesOf<4>::bits;
+
+    /// bvh_build::leaf_blocks, lane by lane.
+    Lanes3 blocks(Counts n) const {
+        return __builtin_convertvector((n + std::int32_t(block_ - 1)) >> std::countr_zero(block_), Lanes3);
+    }
+
     /// The box of a bin's primitives, in lanes; min and max as AABB::extend
     /// takes them, so the boxes and areas are those of the scalar AABB.
     struct Bin {
@@ -103,11 +116,17 @@ private:
             hi = hi < phi ? phi : hi;
         }
         void extend(const Bin& b) { extend(b.lo, b.hi); }
-        float half_area() const {
-            const Lanes3 e = hi - lo;
-            return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
-        }
     };
+
+    /// The half areas of three boxes, one a lane: AABB::half_area's
+    /// operations, on the three transposed into x, y and z lanes.
+    static Lanes3 half_areas(const Bin (&box)[3]) {
+        const Lanes3 e0 = box[0].hi - box[0].lo, e1 = box[1].hi - box[1].lo, e2 = box[2].hi - box[2].lo;
+        const Lanes3 xy01 = __builtin_shufflevector(e0, e1, 0, 4, 1, 5), zw01 = __builtin_shufflevector(e0, e1, 2, 6, 3, 7);
+        const Lanes3 x = __builtin_shufflevector(xy01, e2, 0, 1, 4, 7), y = __builtin_shufflevector(xy01, e2, 2, 3, 5, 7),
+                     z = __builtin_shufflevector(zw01, e2, 0, 1, 6, 7);
+        return x * y + y * z + z * x;
+    }
 
     /// The map from a centroid to its bin (Wald 2007, eq. 1): the same
     /// expression, lane by lane, serves counting and partitioning, so both
@@ -144,13 +163,16 @@ private:
         union {
             Bin axis[3][max_bins];
         };
-        std::uint32_t count[3][max_bins];
+        std::int32_t count[max_bins][4];  ///< per bin, an axis a lane (the fourth 0)
 
         explicit Bins(std::uint32_t bins) : used(bins) {
-            for (int a = 0; a < 3; ++a) {
-                std::uninitialized_fill_n(axis[a], used, Bin::empty());
-                std::fill_n(count[a], used, 0u);
-            }
+            for (auto& a : axis) std::uninitialized_fill_n(a, used, Bin::empty());
+            std::fill_n(&count[0][0], 4 * used, 0);
+        }
+        Counts count_at(std::uint32_t i) const {
+            Counts c;
+            std::memcpy(&c, count[i], sizeof c);
+            return c;
         }
         // The parallel binning copies them per chunk: the used bins only.
         Bins(const Bins& other) : used(other.used) { copy(other); }
@@ -166,7 +188,7 @@ private:
                 const LanesOf<4>::bits bin = binning.bins_of(lo, hi);
                 for (int a = 0; a < 3; ++a) {
                     axis[a][bin[a]].extend(lo, hi);
-                    ++count[a][bin[a]];
+                    ++count[bin[a]][a];
                 }
             }
         }
@@ -174,16 +196,14 @@ private:
             for (int a = 0; a < 3; ++a)
                 for (std::uint32_t i = 0; i < used; ++i) {
                     axis[a][i].extend(other.axis[a][i]);
-                    count[a][i] += other.count[a][i];
+                    count[i][a] += other.count[i][a];
                 }
         }
 
     private:
         void copy(const Bins& other) {
-            for (int a = 0; a < 3; ++a) {
-                std::uninitialized_copy_n(other.axis[a], used, axis[a]);
-                std::copy_n(other.count[a], used, count[a]);
-            }
+            for (int a = 0; a < 3; ++a) std::uninitialized_copy_n(other.axis[a], used, axis[a]);
+            std::copy_n(&other.count[0][0], 4 * used, &count[0][0]);
         }
     };
 

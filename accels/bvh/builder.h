@@ -40,6 +40,7 @@ struct BuildParams {
     /// The SAH builders price a leaf's intersections in blocks of this many
     /// primitives, rounded up (Embree's blocked SAH): a leaf loop that tests
     /// four triangles at once pays for one block whether it holds 1 or 4.
+    /// A power of two.
     std::uint32_t block = 1;
 };
 

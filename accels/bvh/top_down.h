@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstring>
 #include <limits>
@@ -270,7 +271,11 @@ BuiltTree build_top_down(std::vector<PrimRef>& refs, const BuildParams& params, 
 
 /// What a leaf of `count` primitives costs to test, in units of
 /// sah_intersection_cost: its blocks (BuildParams::block).
-inline float leaf_blocks(std::uint32_t count, std::uint32_t block) { return float((count + block - 1) / block); }
+/// `block` is a power of two (1 or a triangle pack, leaf_triangles.h): a
+/// shift, where a division would cost the SAH sweeps 25 cycles a candidate.
+inline float leaf_blocks(std::uint32_t count, std::uint32_t block) {
+    return float((count + block - 1) >> std::countr_zero(block));
+}
 
 /// The SAH cost of cutting a node of half-area `node_area` into two sides
 /// given as sum(half-area * blocks), against making it a leaf of `blocks`.
