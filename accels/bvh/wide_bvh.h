@@ -10,6 +10,9 @@
 // depth-first order, 64 bytes holding its two 32-byte children structure of
 // arrays (12 box planes, then 2 child indices and 2 counts), and both
 // children are tested by one 2-lane slab test.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <bit>
 #include <span>
@@ -60,6 +63,28 @@ template <int W>
 std::vector<WideNode<W>> collapse(std::span<const BvhNode> binary) {
     std::vector<WideNode<W>> wide;
     if (binary.empty()) return wide;
+    if constexpr (W == 2) {
+        // Nothing to open: wide node k is the builder's pair (2k + 2, 2k + 3),
+        // in the builder's order (what the walk below gives too), one node
+        // per pair, filled in parallel.
+        if (!binary[0].is_leaf()) {
+            wide.resize((binary.size() - 2) / 2);
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wide.size(), 4096),
+                              [&](const tbb::blocked_range<std::size_t>& r) {
+                                  for (std::size_t k = r.begin(); k < r.end(); ++k)
+                                      for (int lane = 0; lane < 2; ++lane) {
+                                          const BvhNode& c = binary[2 * k + 2 + std::size_t(lane)];
+                                          for (int a = 0; a < 3; ++a) {
+                                              wide[k].boxes.bound[0][a][lane] = c.bounds.lo[a];
+                                              wide[k].boxes.bound[1][a][lane] = c.bounds.hi[a];
+                                          }
+                                          wide[k].child[lane] = c.is_leaf() ? c.index : (c.index - 2) / 2;
+                                          wide[k].count[lane] = c.count;
+                                      }
+                              });
+            return wide;
+        }
+    }
     // Emits the wide node for `children` (binary node indices), depth first.
     auto emit = [&](auto& self, std::span<const std::uint32_t> children) -> std::uint32_t {
         const std::uint32_t index = std::uint32_t(wide.size());
