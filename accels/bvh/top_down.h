@@ -64,7 +64,7 @@ inline void corners(const PrimRef& r, Lanes3& lo, Lanes3& hi) {
 }
 
 /// NodeBounds gathered in lanes, with the min and max of AABB::extend
-/// (std::min(current, new)), so the bounds are NodeBounds::add's to the bit.
+/// (std::min(current, new)), so the bounds are the scalar ones to the bit.
 struct BoundsInLanes {
     static constexpr float inf = std::numeric_limits<float>::infinity();
     Lanes3 lo = {inf, inf, inf, 0}, hi = {-inf, -inf, -inf, 0}, centroid_lo = lo, centroid_hi = hi;
@@ -111,6 +111,21 @@ inline std::uint32_t median_partition(std::span<PrimRef> refs, std::uint32_t beg
     return mid;
 }
 
+/// What a leaf of `count` primitives costs to test, in units of
+/// sah_intersection_cost: its blocks (BuildParams::block).
+/// `block` is a power of two (1 or a triangle pack, leaf_triangles.h): a
+/// shift, where a division would cost the SAH sweeps 25 cycles a candidate.
+inline float leaf_blocks(std::uint32_t count, std::uint32_t block) {
+    return float((count + block - 1) >> std::countr_zero(block));
+}
+
+/// The SAH cost of cutting a node of half-area `node_area` into two sides
+/// given as sum(half-area * blocks), against making it a leaf of `blocks`.
+inline bool leaf_is_cheaper(float node_area, float split_area_blocks, float blocks) {
+    const float split_cost = sah_traversal_cost + sah_intersection_cost * split_area_blocks / node_area;
+    return !(node_area > 0) || blocks * sah_intersection_cost <= split_cost;
+}
+
 /// Subtrees of at least this many primitives are built by two tasks (and
 /// their nodes' bounds and bins gathered in parallel); below, one task builds
 /// a whole subtree: enough work to pay for a task many times over.
@@ -120,7 +135,7 @@ inline constexpr std::uint32_t task_size = 4096;
 /// of at least task_size in parallel chunks, each folded into a copy of what
 /// `acc` holds on entry (an empty value) and joined left to right in a fixed
 /// tree, so the result does not depend on the threads, even where the join
-/// is not associative to the bit (the min of -0 and +0).
+/// is not commutative to the bit (the min of -0 and +0).
 template <class T, class Fold, class Join>
 void reduce_range(std::uint32_t begin, std::uint32_t end, T& acc, const Fold& fold, const Join& join) {
     if (end - begin < task_size) {
@@ -223,7 +238,11 @@ private:
         std::optional<Cut> cut;
         if (count > 1) {
             const bool may_stop = count <= params_.max_leaf;
-            if (depth < max_cost_driven_depth) cut = splitter_.split(begin, end, b, may_stop);
+            // A leaf of one block costs one test, any split a traversal step
+            // and more (leaf_is_cheaper): no SAH splitter would cut it.
+            const bool leaf_certain =
+                may_stop && leaf_blocks(count, params_.block) * sah_intersection_cost <= sah_traversal_cost;
+            if (depth < max_cost_driven_depth && !leaf_certain) cut = splitter_.split(begin, end, b, may_stop);
             if (!cut && !may_stop) cut = Cut{splitter_.median(begin, end, b)};
         }
         if (!cut) {
@@ -267,21 +286,6 @@ private:
 template <class Splitter>
 BuiltTree build_top_down(std::vector<PrimRef>& refs, const BuildParams& params, Splitter& splitter) {
     return TopDownBuilder<Splitter>(refs, params, splitter).run();
-}
-
-/// What a leaf of `count` primitives costs to test, in units of
-/// sah_intersection_cost: its blocks (BuildParams::block).
-/// `block` is a power of two (1 or a triangle pack, leaf_triangles.h): a
-/// shift, where a division would cost the SAH sweeps 25 cycles a candidate.
-inline float leaf_blocks(std::uint32_t count, std::uint32_t block) {
-    return float((count + block - 1) >> std::countr_zero(block));
-}
-
-/// The SAH cost of cutting a node of half-area `node_area` into two sides
-/// given as sum(half-area * blocks), against making it a leaf of `blocks`.
-inline bool leaf_is_cheaper(float node_area, float split_area_blocks, float blocks) {
-    const float split_cost = sah_traversal_cost + sah_intersection_cost * split_area_blocks / node_area;
-    return !(node_area > 0) || blocks * sah_intersection_cost <= split_cost;
 }
 
 }  // namespace raybench::bvh_build
