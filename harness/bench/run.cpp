@@ -261,7 +261,13 @@ private:
                 builds.push_back(accel->stats().build_seconds);
             }
             m.build_seconds = median(builds);
-            if (!sweep_.baseline.empty() && !s.baseline) s.baseline = make_accelerator(sweep_.baseline, s.mesh);
+            // With the sweep's most threads: an Embree device caps the whole
+            // process at the most threads of the devices alive (its TBB
+            // global_control), so one of fewer would hold every benchmark's
+            // build and traces to them.
+            if (!sweep_.baseline.empty() && !s.baseline)
+                s.baseline = make_accelerator(sweep_.baseline, s.mesh,
+                                              BuildOptions{*std::max_element(sweep_.threads.begin(), sweep_.threads.end())});
             m.counted = accel->count(s.rays, c.query, m.counts);
             Tracer tracer(c.threads);
             const TraceResult r = tracer.trace(*accel, s.rays, c.query);
