@@ -1,9 +1,12 @@
 // Construction of the uniform grid: the cell layout (a fixed resolution or
 // Cleary et al.'s density rule) and the cell contents, in two passes over the
-// triangles as in Lagae & Dutré 2008.
+// triangles as in Lagae & Dutré 2008 (the first in parallel).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <sstream>
+
+#include <tbb/parallel_for.h>
 
 #include "accels/core/memory_budget.h"
 #include "accels/grid/grid_cells.h"
@@ -266,29 +269,46 @@ GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
     if (least > double(max_grid_references)) throw too_many();
 
     // Pass 1: each triangle's cells, found once (the overlap tests are what
-    // the build spends its time on), counted per cell. A triangle equal to
-    // the one before it (a face repeated in the file) takes its cells
-    // without testing: coincident triangles cost a copy each.
+    // the build spends its time on), in parallel over blocks of triangles on
+    // the build's threads. A block's lists depend on its triangles alone, so
+    // the grid is the same on any thread count. A triangle equal to the one
+    // before it (a face repeated in the file) takes its cells without
+    // testing: coincident triangles cost a copy each.
+    struct Block {
+        std::vector<std::uint32_t> first;  ///< per triangle of the block, then the end
+        std::vector<std::uint32_t> cells;
+    };
+    constexpr std::size_t block_size = 1024;
+    std::vector<Block> blocks((ids.size() + block_size - 1) / block_size);
+    std::atomic<std::uint64_t> total{0};  // stops a quadratic count early, on every thread
+    tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
+        Block& block = blocks[b];
+        const std::size_t begin = b * block_size, end = std::min(ids.size(), begin + block_size);
+        Triangle previous{};
+        for (std::size_t i = begin; i < end; ++i) {
+            const Triangle tri = mesh.triangle(ids[i]);
+            const auto start = std::uint32_t(block.cells.size());
+            block.first.push_back(start);
+            const auto add = [&](std::uint32_t c) {  // c by value: it may be an element of block.cells
+                block.cells.push_back(c);
+                if (block.cells.size() % 4096 == 0 && total.fetch_add(4096) + 4096 > max_grid_references)
+                    throw too_many();
+            };
+            if (i > begin && tri.p0 == previous.p0 && tri.p1 == previous.p1 && tri.p2 == previous.p2)
+                for (std::uint32_t k = *(block.first.end() - 2); k < start; ++k) add(block.cells[k]);
+            else
+                assign.for_each_cell(tri, add);
+            previous = tri;
+        }
+        block.first.push_back(std::uint32_t(block.cells.size()));
+        total += block.cells.size() % 4096;
+    });
+    if (total > max_grid_references) throw too_many();
+
+    // The references of each cell, counted.
     g.offsets.assign(cells + 1, 0);
-    std::vector<std::uint32_t> first_cell(ids.size() + 1), cell_list;
-    cell_list.reserve(std::size_t(least));
-    Triangle previous{};
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-        const Triangle tri = mesh.triangle(ids[i]);
-        first_cell[i] = std::uint32_t(cell_list.size());
-        const auto add = [&](std::uint32_t c) {
-            if (cell_list.size() >= max_grid_references) throw too_many();  // stops a quadratic count early
-            ++g.offsets[c];
-            cell_list.push_back(c);
-        };
-        if (i > 0 && tri.p0 == previous.p0 && tri.p1 == previous.p1 && tri.p2 == previous.p2)
-            for (std::uint32_t k = first_cell[i - 1]; k < first_cell[i]; ++k) add(cell_list[k]);
-        else
-            assign.for_each_cell(tri, add);
-        previous = tri;
-    }
-    const std::size_t total = cell_list.size();
-    first_cell[ids.size()] = std::uint32_t(total);
+    for (const Block& block : blocks)
+        for (std::uint32_t c : block.cells) ++g.offsets[c];
 
     // Prefix sum: offsets[c] becomes the end of cell c.
     std::uint32_t end = 0;
@@ -297,16 +317,19 @@ GridCells build_grid_cells(const Mesh& mesh, const GridParams& params) {
     // Pass 2: fill each cell from its end, triangles in reverse order, so that
     // offsets[c] ends at the start of cell c and every cell lists its
     // triangles in mesh order (no cursor array needed).
-    if (auto shortfall = memory_shortfall(total * (sizeof(std::uint32_t) + sizeof(Triangle))))
-        throw SpecError("grid: " + std::to_string(total) + " triangle references (" + std::to_string(ids.size()) +
-                        " triangles in " + std::to_string(cells) + " cells) " + *shortfall +
-                        "; use a smaller 'res' or 'lambda', or another structure");
-    g.prims.resize(total);
-    g.tris.resize(total);
+    const std::uint64_t references = total;
+    if (auto shortfall = memory_shortfall(references * (sizeof(std::uint32_t) + sizeof(Triangle))))
+        throw SpecError("grid: " + std::to_string(references) + " triangle references (" +
+                        std::to_string(ids.size()) + " triangles in " + std::to_string(cells) + " cells) " +
+                        *shortfall + "; use a smaller 'res' or 'lambda', or another structure");
+    g.prims.resize(references);
+    g.tris.resize(references);
     for (std::size_t i = ids.size(); i-- > 0;) {
         const Triangle tri = mesh.triangle(ids[i]);
-        for (std::uint32_t k = first_cell[i]; k < first_cell[i + 1]; ++k) {
-            const std::uint32_t slot = --g.offsets[cell_list[k]];
+        const Block& block = blocks[i / block_size];
+        const std::size_t j = i % block_size;
+        for (std::uint32_t k = block.first[j]; k < block.first[j + 1]; ++k) {
+            const std::uint32_t slot = --g.offsets[block.cells[k]];
             g.prims[slot] = ids[i];
             g.tris[slot] = tri;
         }

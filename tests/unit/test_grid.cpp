@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 #include <string>
 #include <vector>
+
+#include <tbb/task_arena.h>
 
 #include "accels/accelerator.h"
 #include "accels/grid/grid.h"
@@ -270,6 +273,33 @@ TEST(GridCells, EveryOverlappingTriangleIsInItsCellsAndNoOther) {
             expect_cells_hold_every_overlapping_triangle(mesh, cells, insert == GridInsert::sat);
         }
     }
+}
+
+TEST(GridCells, AreTheSameOnOneTwoAndFourThreads) {
+    // Many blocks of the parallel pass (1,024 triangles each), and a face
+    // repeated across their boundaries, which is copied within a block.
+    std::vector<TriangleIndices> repeated(5000, {0, 1, 2});
+    for (std::size_t i = 0; i < repeated.size(); i += 700) repeated[i] = {0, 2, 3};
+    const Mesh meshes[] = {generate("sphere", 20000, 3, {{"bumps", "0.1"}}),
+                           Mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0.3f}, {1, 1, 1}}, repeated)};
+    for (const Mesh& mesh : meshes) {
+        for (GridInsert insert : {GridInsert::sat, GridInsert::bbox}) {
+            std::vector<GridCells> built;
+            for (int threads : {1, 2, 4}) {
+                tbb::task_arena arena(threads);
+                arena.execute([&] { built.push_back(build_grid_cells(mesh, GridParams{.insert = insert})); });
+            }
+            for (const GridCells& cells : built) {
+                EXPECT_EQ(cells.offsets, built[0].offsets);
+                EXPECT_EQ(cells.prims, built[0].prims);
+                ASSERT_EQ(cells.tris.size(), built[0].tris.size());
+                EXPECT_EQ(std::memcmp(cells.tris.data(), built[0].tris.data(), cells.tris.size() * sizeof(Triangle)), 0);
+            }
+        }
+    }
+    // And right: the repeated faces' copied cells are each face's own.
+    const Mesh& coincident = meshes[1];
+    expect_cells_hold_every_overlapping_triangle(coincident, build_grid_cells(coincident, GridParams{.res = 9}), true);
 }
 
 TEST(GridCells, LongThinTrianglesAcrossManyCellsAreInExactlyTheirCells) {
