@@ -3,13 +3,15 @@
 // into a run of triangle packs (triangle_pack.h), four to a pack, and the
 // leaf loops over them. A leaf test then reads its triangles in one run, not
 // through an index per triangle. A kernel whose leaf block in kernels/kernel.h
-// is the pack (Möller–Trumbore in float) tests a pack at once; every other
-// kernel takes the shared scalar loop (kernels/triangle_range.h) over the
-// same packs. The choice is made at compile time on the kernel type.
+// is the pack (the float kernels, Möller–Trumbore and watertight) tests a
+// pack at once, through its overload of `intersect(ray data, pack, tmin,
+// tmax)`; every other kernel takes the shared scalar loop
+// (kernels/triangle_range.h) over the same packs. The choice is made at
+// compile time on the kernel type.
 #include <algorithm>
 #include <bit>
+#include <concepts>
 #include <span>
-#include <type_traits>
 #include <utility>
 
 #include "accels/core/hit.h"
@@ -17,7 +19,9 @@
 #include "accels/kernels/kernel.h"
 #include "accels/kernels/triangle_range.h"
 #include "accels/leaves/huge_page_allocator.h"
+#include "accels/leaves/moller_trumbore_pack.h"
 #include "accels/leaves/triangle_pack.h"
+#include "accels/leaves/watertight_pack.h"
 
 namespace raybench {
 
@@ -45,6 +49,19 @@ static_assert(std::ranges::all_of(kernel_table,
                                   }),
               "a leaf is tested a triangle or a pack at once");
 
+/// Whether `Kernel` has a test of a whole pack.
+template <class Kernel>
+inline constexpr bool has_pack_test = requires(const typename Kernel::RayData& r, const TrianglePack& p) {
+    { intersect(r, p, 0.0f, 0.0f) } -> std::same_as<PackHits>;
+};
+static_assert(std::ranges::all_of(kernel_table,
+                                  [](const KernelInfo& k) {
+                                      return with_kernel(k.kind, []<class K>() {
+                                          return tests_packs<K> == has_pack_test<K>;
+                                      });
+                                  }),
+              "a kernel is priced in packs exactly when it tests a pack at once");
+
 /// Updates `best` with any hit among the `count` triangles packed from
 /// `packs` in [tmin, best.t] that is closer by `is_closer`; returns whether
 /// it did.
@@ -54,7 +71,6 @@ bool closest_in_packs(const typename Kernel::RayData& ray, const TrianglePack* p
     if constexpr (!tests_packs<Kernel>) {
         return closest_in<Kernel>(ray, PackedTriangles{packs, count}, tmin, best, counter);
     } else {
-        static_assert(std::is_same_v<Kernel, MollerTrumboreFloat>, "the pack test is Möller–Trumbore in float");
         for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
         bool found = false;
         for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p) {
@@ -80,7 +96,6 @@ bool any_in_packs(const typename Kernel::RayData& ray, const TrianglePack* packs
     if constexpr (!tests_packs<Kernel>) {
         return any_in<Kernel>(ray, PackedTriangles{packs, count}, tmin, tmax, counter);
     } else {
-        static_assert(std::is_same_v<Kernel, MollerTrumboreFloat>, "the pack test is Möller–Trumbore in float");
         for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
         for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p)
             if (intersect(ray, *p, tmin, tmax).mask != 0) return true;
@@ -93,7 +108,7 @@ class LeafTriangles {
 public:
     LeafTriangles() = default;
     /// Copies every leaf's triangles into packs, four to a pack and the last
-    /// one padded (zero-area lanes with no_prim), and points each leaf at its
+    /// one padded (TrianglePack::padding's lanes), and points each leaf at its
     /// first pack: afterwards a leaf names a pack index. `run(node)` is the
     /// node's (first index into `ids`, count), the count 0 for an inner node;
     /// `point(node, first_pack)` repoints a leaf.
@@ -103,9 +118,7 @@ public:
         : triangles_(ids.size()) {
         std::size_t total = 0;
         for (const Node& n : nodes) total += packs_for(run(n).second);
-        TrianglePack padding{};
-        for (std::uint32_t& id : padding.prim) id = TrianglePack::no_prim;
-        packs_.assign(total, padding);
+        packs_.assign(total, TrianglePack::padding());
         std::uint32_t next = 0;
         for (Node& n : nodes) {
             const auto [first, count] = run(n);

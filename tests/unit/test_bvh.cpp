@@ -7,7 +7,10 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <span>
 #include <string_view>
+#include <type_traits>
+#include <vector>
 
 #include "accels/bvh/bvh.h"
 #include "accels/bvh/wide_bvh.h"
@@ -506,9 +509,9 @@ Mesh clustered(int clusters, int per_cluster, std::uint64_t seed) {
 
 TEST(BvhSah, SahBuildersBeatTheMedianOnClusteredAndSoupMeshes) {
     for (const Mesh& mesh : {clustered(37, 50, 4), generate("soup", 3000, 2, {})}) {
-        // kernel=wt: its leaves are priced per triangle, the cost stats() reports.
+        // kernel=mt64: its leaves are priced per triangle, the cost stats() reports.
         const auto cost = [&](const std::string& split) {
-            return make_accelerator("bvh:kernel=wt,split=" + split, mesh)->stats().sah_cost;
+            return make_accelerator("bvh:kernel=mt64,split=" + split, mesh)->stats().sah_cost;
         };
         const double median = cost("median"), binned = cost("sah-binned"), sweep = cost("sah-sweep");
         EXPECT_GT(median, 0);
@@ -532,14 +535,16 @@ std::uint32_t smallest_inner_node(const BuiltTree& tree) {
 }
 
 TEST(BvhSah, LeavesTestedAPackAtATimeArePricedPerPack) {
-    // mt tests a leaf four triangles at once, so the SAH prices a leaf of up
-    // to four as one test: such a node costs less as a leaf than any split
-    // (which costs a traversal step more) and is never split. wt tests one
-    // by one: the SAH splits some of them.
+    // mt and wt test a leaf four triangles at once, so the SAH prices a leaf
+    // of up to four as one test: such a node costs less as a leaf than any
+    // split (which costs a traversal step more) and is never split. mt64
+    // tests one by one: the SAH splits some of them.
     const Mesh mesh = generate("sphere", 3000, 3, {{"bumps", "0.05"}});
     for (const std::string split : {"sah-binned", "sah-sweep"}) {
-        EXPECT_GT(smallest_inner_node(built_tree(mesh, "bvh:kernel=mt,split=" + split)), 4u) << split;
-        EXPECT_LE(smallest_inner_node(built_tree(mesh, "bvh:kernel=wt,split=" + split)), 4u) << split;
+        for (const char* packed : {"mt", "wt"})
+            EXPECT_GT(smallest_inner_node(built_tree(mesh, std::string("bvh:split=") + split + ",kernel=" + packed)), 4u)
+                << split << " " << packed;
+        EXPECT_LE(smallest_inner_node(built_tree(mesh, "bvh:kernel=mt64,split=" + split)), 4u) << split;
     }
 }
 
@@ -562,7 +567,46 @@ TEST(BvhSah, CostOfTwoLeavesInClosedForm) {
 /// comparison of the agreement tests would.
 bool same_bits(float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b); }
 
-TEST(TrianglePack, LanesMatchTheScalarKernelBitForBit) {
+/// Tests `ray` against `packs` (in [tmin, tmax]) and each of their lanes'
+/// triangles through the scalar Kernel: the same hits and the same t, u, v bit
+/// for bit, padding lanes included. Returns the number of lanes hit.
+template <class Kernel>
+std::size_t expect_lanes_match_scalar(const Ray& ray, std::span<const TrianglePack> packs, float tmin, float tmax,
+                                      const std::string& where) {
+    const auto r = Kernel::prepare(ray);
+    std::size_t hits = 0;
+    for (std::size_t k = 0; k < packs.size(); ++k) {
+        const PackHits lanes = intersect(r, packs[k], tmin, tmax);
+        for (int lane = 0; lane < TrianglePack::size; ++lane) {
+            TriangleHit h{};
+            const bool scalar = Kernel::intersect(r, packs[k].triangle(lane), tmin, tmax, h);
+            EXPECT_EQ(bool(lanes.mask >> lane & 1), scalar) << where << " pack " << k << " lane " << lane;
+            if (!scalar) continue;
+            ++hits;
+            EXPECT_TRUE(same_bits(lanes.t[lane], h.t) && same_bits(lanes.u[lane], h.u) &&
+                        same_bits(lanes.v[lane], h.v))
+                << where << " pack " << k << " lane " << lane << ": t " << lanes.t[lane] << " vs " << h.t;
+        }
+    }
+    return hits;
+}
+
+/// `tris` packed four to a pack as a leaf packs them, the last pack padded.
+std::vector<TrianglePack> packed(std::span<const Triangle> tris) {
+    std::vector<TrianglePack> packs(packs_for(std::uint32_t(tris.size())), TrianglePack::padding());
+    for (std::size_t i = 0; i < tris.size(); ++i)
+        packs[i / TrianglePack::size].set(int(i % TrianglePack::size), tris[i], std::uint32_t(i));
+    return packs;
+}
+
+/// The kernels with a pack test (leaves/leaf_triangles.h).
+template <class Kernel>
+class TrianglePackLanes : public ::testing::Test {};
+using PackedKernels = ::testing::Types<MollerTrumboreFloat, Watertight>;
+TYPED_TEST_SUITE(TrianglePackLanes, PackedKernels);
+
+TYPED_TEST(TrianglePackLanes, MatchTheScalarKernelBitForBit) {
+    static_assert(tests_packs<TypeParam>);
     // Rays aimed at a triangle's vertices, edge points and interior (where
     // rounding decides), at near-parallel and exactly parallel angles, with
     // tmin/tmax windows ending at the hit; triangles of all scales, slivers,
@@ -574,17 +618,14 @@ TEST(TrianglePack, LanesMatchTheScalarKernelBitForBit) {
     };
     std::size_t hits = 0, tested = 0;
     for (int round = 0; round < 3000; ++round) {
-        TrianglePack pack{};
         Triangle tris[TrianglePack::size];
-        for (int lane = 0; lane < TrianglePack::size; ++lane) {
+        for (Triangle& t : tris) {
             const double scale = std::pow(10.0, rng.uniform(-3, 3));
-            Triangle t{point(scale), point(scale), point(scale)};
+            t = {point(scale), point(scale), point(scale)};
             const int kind = int(rng.uniform(0, 8));
             if (kind == 0) t.p2 = t.p0;                              // repeated vertex
             if (kind == 1) t.p2 = t.p0 + (t.p1 - t.p0) * 2.0f;        // collinear (exactly, for most)
             if (kind == 2) t.p2 = t.p1 + Vec3f{1e-6f, 0, 0} * float(scale);  // sliver
-            tris[lane] = t;
-            pack.set(lane, t, std::uint32_t(round * 4 + lane));
         }
         const Triangle& target = tris[int(rng.uniform(0, TrianglePack::size))];
         const double w1 = rng.uniform(), w2 = rng.uniform() * (1 - w1);
@@ -596,25 +637,126 @@ TEST(TrianglePack, LanesMatchTheScalarKernelBitForBit) {
         ray.org = at + point(4.0);
         ray.dir = at - ray.org;
         if (aim == 3) ray.dir = target.p1 - target.p0;  // parallel to the triangle's plane
-        const auto r = MollerTrumboreFloat::prepare(ray);
+        const std::vector<TrianglePack> pack = packed(tris);
         for (int window = 0; window < 2; ++window) {
             const float tmin = window ? float(rng.uniform(0, 1)) : 0.0f, tmax = window ? 1.0f : INFINITY;
-            const PackHits lanes = intersect(r, pack, tmin, tmax);
-            for (int lane = 0; lane < TrianglePack::size; ++lane) {
-                TriangleHit h{};
-                const bool scalar = MollerTrumboreFloat::intersect(r, tris[lane], tmin, tmax, h);
-                ++tested;
-                ASSERT_EQ(bool(lanes.mask >> lane & 1), scalar) << "round " << round << " lane " << lane;
-                if (!scalar) continue;
-                ++hits;
-                EXPECT_TRUE(same_bits(lanes.t[lane], h.t) && same_bits(lanes.u[lane], h.u) &&
-                            same_bits(lanes.v[lane], h.v))
-                    << "round " << round << " lane " << lane << ": t " << lanes.t[lane] << " vs " << h.t;
-            }
+            hits += expect_lanes_match_scalar<TypeParam>(ray, pack, tmin, tmax, "round " + std::to_string(round));
+            tested += TrianglePack::size;
         }
+        if (::testing::Test::HasFailure()) return;
     }
     // One lane in four is aimed at: a good share of the tests must be hits.
     EXPECT_GT(hits, tested / 20);
+}
+
+TYPED_TEST(TrianglePackLanes, MatchOnRaysThroughSharedEdgesAndVertices) {
+    // A 4 x 4 grid of unit squares in z = 0, two triangles each (eight packs),
+    // and rays through its vertices and edge midpoints, straight down and
+    // slanted on dyadic steps: the sheared coordinates come out exact, so the
+    // watertight kernel's edge functions are exactly 0 there and it decides
+    // them again in double. Every lane agrees with the scalar kernel, and the
+    // watertight pack lets no such ray through the grid.
+    constexpr int n = 4;
+    std::vector<Triangle> tris;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const Vec3f p{float(i), float(j), 0}, x{1, 0, 0}, y{0, 1, 0};
+            tris.push_back({p, p + x, p + x + y});
+            tris.push_back({p, p + x + y, p + y});
+        }
+    const std::vector<TrianglePack> packs = packed(tris);
+    std::size_t rays = 0, exact_zeros = 0;
+    for (int i = 0; i <= 2 * n; ++i)
+        for (int j = 0; j <= 2 * n; ++j) {
+            const Vec3f at{0.5f * float(i), 0.5f * float(j), 0};  // vertices, edge midpoints, square centres
+            for (const Vec3f dir : {Vec3f{0, 0, -1}, Vec3f{0.5f, 0.25f, -1}, Vec3f{-0.25f, 0.5f, 1}, Vec3f{1, 0.5f, 0.25f}}) {
+                const Ray ray{at - dir, dir};
+                const std::string where = "ray at (" + std::to_string(at.x) + ", " + std::to_string(at.y) + ")";
+                const std::size_t hits = expect_lanes_match_scalar<TypeParam>(ray, packs, 0, INFINITY, where);
+                ++rays;
+                if constexpr (std::is_same_v<TypeParam, Watertight>) {
+                    EXPECT_GT(hits, 0u) << where << " fell through";
+                    const auto r = Watertight::prepare(ray);
+                    for (const Triangle& t : tris) {
+                        const auto sheared = [&](const Vec3f& p) {
+                            const Vec3f d = Watertight::relative(r, p);
+                            return Watertight::shear(d.x, d.y, d.z, r.sx, r.sy);
+                        };
+                        const auto e = Watertight::edge_functions(sheared(t.p0), sheared(t.p1), sheared(t.p2));
+                        exact_zeros += e.u == 0 || e.v == 0 || e.w == 0;
+                    }
+                }
+            }
+        }
+    if constexpr (std::is_same_v<TypeParam, Watertight>) {
+        EXPECT_GT(exact_zeros, rays);  // the double path ran
+    }
+}
+
+TYPED_TEST(TrianglePackLanes, MatchOnRaysThroughAFansCentre) {
+    // Six triangles around a shared vertex (two packs, the second one padded),
+    // at float coordinates, and rays from all sides aimed at the centre, at
+    // points on the shared edges and at the rim: rounding decides, and some
+    // edge functions round to exactly 0 where double precision says they are
+    // not. Every lane agrees with the scalar kernel, and the watertight pack
+    // hits every ray aimed inside the fan (it is closed around its centre;
+    // a ray aimed at the rim may pass just outside it).
+    Random rng(47);
+    std::size_t rounded_to_zero = 0;
+    for (int round = 0; round < 400; ++round) {
+        const Vec3f centre{float(rng.uniform(-2, 2)), float(rng.uniform(-2, 2)), float(rng.uniform(-2, 2))};
+        Vec3f rim[6];
+        for (int k = 0; k < 6; ++k) {
+            const double angle = (k + rng.uniform(-0.3, 0.3)) * 2 * M_PI / 6;
+            rim[k] = centre + Vec3f{float(std::cos(angle)), float(std::sin(angle)), float(rng.uniform(-0.05, 0.05))};
+        }
+        std::vector<Triangle> tris;
+        for (int k = 0; k < 6; ++k) tris.push_back({centre, rim[k], rim[(k + 1) % 6]});
+        const std::vector<TrianglePack> packs = packed(tris);
+        for (int aim = 0; aim < 3; ++aim) {
+            const Vec3f& spoke = rim[int(rng.uniform(0, 6))];
+            const Vec3f at = aim == 0 ? centre : aim == 1 ? centre + (spoke - centre) * float(rng.uniform()) : spoke;
+            const Vec3f org = at + Vec3f{float(rng.uniform(-0.7, 0.7)), float(rng.uniform(-0.7, 0.7)),
+                                         float(rng.uniform(0.5, 1)) * (rng.uniform() < 0.5 ? -1.0f : 1.0f)};
+            const Ray ray{org, at - org};
+            const std::string where = "round " + std::to_string(round) + " aim " + std::to_string(aim);
+            const std::size_t hits = expect_lanes_match_scalar<TypeParam>(ray, packs, 0, INFINITY, where);
+            if constexpr (std::is_same_v<TypeParam, Watertight>) {
+                if (aim < 2) {
+                    EXPECT_GT(hits, 0u) << where << " fell through";
+                }
+                const auto r = Watertight::prepare(ray);
+                for (const Triangle& t : tris) {
+                    const auto sheared = [&](const Vec3f& p) {
+                        const Vec3f d = Watertight::relative(r, p);
+                        return Watertight::shear(d.x, d.y, d.z, r.sx, r.sy);
+                    };
+                    const auto a = sheared(t.p0), b = sheared(t.p1), c = sheared(t.p2);
+                    const auto e = Watertight::edge_functions(a, b, c), exact = Watertight::exact_edge_functions(a, b, c);
+                    rounded_to_zero += (e.u == 0 && exact.u != 0) || (e.v == 0 && exact.v != 0) ||
+                                       (e.w == 0 && exact.w != 0);
+                }
+            }
+        }
+        if (::testing::Test::HasFailure()) return;
+    }
+    if constexpr (std::is_same_v<TypeParam, Watertight>) {
+        EXPECT_GT(rounded_to_zero, 0u);  // double decided some
+    }
+}
+
+TYPED_TEST(TrianglePackLanes, PaddingLanesAreNeverHit) {
+    // A pack of padding only, against rays from everywhere, through the
+    // origin and along the axes: no lane is hit, as the scalar kernel says.
+    const std::vector<TrianglePack> padding = {TrianglePack::padding()};
+    Random rng(53);
+    for (int i = 0; i < 200; ++i) {
+        const Vec3f org = i % 2 ? Vec3f{0, 0, 0} : Vec3f{float(rng.normal()), float(rng.normal()), float(rng.normal())};
+        Vec3f dir{float(rng.normal()), float(rng.normal()), float(rng.normal())};
+        if (i % 3 == 0) dir = {float(rng.normal()), 0, 0};
+        EXPECT_EQ(expect_lanes_match_scalar<TypeParam>({org, dir}, padding, -INFINITY, INFINITY, "ray " + std::to_string(i)),
+                  0u);
+    }
 }
 
 TEST(TrianglePack, LeavesOfSeveralPacksMatchBruteForce) {
@@ -630,25 +772,27 @@ TEST(TrianglePack, LeavesOfSeveralPacksMatchBruteForce) {
 }
 
 TEST(TrianglePack, PaddingLanesAreNeverHit) {
-    // A leaf of one triangle has three padding lanes, zero-size triangles at
-    // the origin: rays through the origin hit the real one, and with no real
-    // triangle there, nothing (a padding hit would show as occlusion).
+    // A leaf of one triangle has three padding lanes: rays through the origin
+    // hit the real one, and with no real triangle there, nothing (a padding
+    // hit would show as occlusion). For every kernel, packed or not.
     const Mesh one({{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}}, {{0, 1, 2}});
-    const auto bvh = make_accelerator("bvh", one);
-    const std::vector<Ray> rays = {{{0, 0, 1}, {0, 0, -1}}, {{0, 0, 0}, {0, 0, 1}}, {{0, 0, -2}, {0, 0, 1}}};
-    const Answers a = answers(*bvh, rays);
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-        ASSERT_TRUE(a.hits[i].found()) << i;
-        EXPECT_EQ(a.hits[i].prim, 0) << i;
-        EXPECT_EQ(a.hits[i].t, i == 1 ? 0.0f : std::abs(rays[i].org.z)) << i;
-    }
     const Mesh away({{5, 5, 5}, {6, 5, 5}, {5, 6, 5}}, {{0, 1, 2}});
-    const auto far = make_accelerator("bvh", away);
-    const std::vector<Ray> through_origin = {{{-1, 0, 0}, {1, 0, 0}}, {{0, -1, 0}, {0, 1, 0}}};
-    const Answers b = answers(*far, through_origin);
-    for (std::size_t i = 0; i < through_origin.size(); ++i) {
-        EXPECT_FALSE(b.hits[i].found()) << i;
-        EXPECT_EQ(b.occluded[i], 0) << i;
+    for (const std::string& kernel : kernels) {
+        const auto bvh = make_accelerator("bvh:kernel=" + kernel, one);
+        const std::vector<Ray> rays = {{{0, 0, 1}, {0, 0, -1}}, {{0, 0, 0}, {0, 0, 1}}, {{0, 0, -2}, {0, 0, 1}}};
+        const Answers a = answers(*bvh, rays);
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            ASSERT_TRUE(a.hits[i].found()) << kernel << " " << i;
+            EXPECT_EQ(a.hits[i].prim, 0) << kernel << " " << i;
+            EXPECT_EQ(a.hits[i].t, i == 1 ? 0.0f : std::abs(rays[i].org.z)) << kernel << " " << i;
+        }
+        const auto far = make_accelerator("bvh:kernel=" + kernel, away);
+        const std::vector<Ray> through_origin = {{{-1, 0, 0}, {1, 0, 0}}, {{0, -1, 0}, {0, 1, 0}}};
+        const Answers b = answers(*far, through_origin);
+        for (std::size_t i = 0; i < through_origin.size(); ++i) {
+            EXPECT_FALSE(b.hits[i].found()) << kernel << " " << i;
+            EXPECT_EQ(b.occluded[i], 0) << kernel << " " << i;
+        }
     }
 }
 

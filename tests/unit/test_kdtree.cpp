@@ -236,7 +236,7 @@ TEST(KdTree, SahRootSplitIsTheCheapestCandidatePlane) {
     meshes.push_back({"flat", flat_grid()});
     meshes.push_back({"city", generate("city", 1000, 6, {})});  // axis-aligned faces: planar events inside the cell
     for (const NamedMesh& m : meshes) {
-        for (const char* costs : {"", ",ct=1,ci=1", ",empty=1", ",kernel=wt"}) {
+        for (const char* costs : {"", ",ct=1,ci=1", ",empty=1", ",kernel=mt64"}) {
             SCOPED_TRACE(m.name + costs);
             const KdBuildParams params = kdtree_build_params(parse_spec(std::string("kdtree:split=sah") + costs));
             const KdTreeData tree = build_kdtree(m.mesh, params);
@@ -252,7 +252,7 @@ TEST(KdTree, SahRootSplitIsTheCheapestCandidatePlane) {
                             cheapest = std::min(cheapest, brute_force_split_cost(boxes, tree.bounds, axis, pos, params));
             const double chosen = brute_force_split_cost(boxes, tree.bounds, root.axis(), root.split(), params);
             EXPECT_LE(chosen, cheapest * (1 + 1e-6)) << "axis " << root.axis() << " at " << root.split();
-            EXPECT_EQ(params.block, std::string(costs) == ",kernel=wt" ? 1u : 4u);  // mt tests four at once
+            EXPECT_EQ(params.block, std::string(costs) == ",kernel=mt64" ? 1u : 4u);  // mt tests four at once
             // So the root was split.
             EXPECT_LT(cheapest, params.intersection_cost * std::ceil(double(boxes.size()) / double(params.block)));
         }
