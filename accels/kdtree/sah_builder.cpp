@@ -10,13 +10,7 @@
 // new events, clipped to the child cell, sorted and merged in. So a level of
 // the tree costs O(N) and the build O(N log N).
 //
-// Cost of a split (section 4.1, their equation 5):
-//   C(p) = lambda(p) (K_T + K_I (P_L N_L + P_R N_R)),  P = SA(child) / SA(cell),
-// lambda = `empty` when one side holds no triangle, else 1. Triangles lying in
-// the plane go to the side that gives the lower cost. A cell becomes a leaf
-// when no plane costs less than K_I N, or at the depth bound. Planes on the
-// cell's faces are not candidates (they would cut off a flat empty slab
-// forever, each time earning the empty bonus).
+// The cost of a split, the leaf criterion and perfect splits: sah.h.
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -25,6 +19,7 @@
 #include <string>
 
 #include "accels/kdtree/builder.h"
+#include "accels/kdtree/sah.h"
 
 namespace raybench {
 namespace {
@@ -69,60 +64,6 @@ private:
 /// A cell's events, one list per axis, each sorted.
 using AxisEvents = std::array<std::vector<Event>, 3>;
 
-enum class Side : std::uint8_t { both, left, right };
-
-float round_down(double x) {
-    const float f = float(x);
-    return double(f) > x ? std::nextafter(f, -INFINITY) : f;
-}
-float round_up(double x) {
-    const float f = float(x);
-    return double(f) < x ? std::nextafter(f, INFINITY) : f;
-}
-
-/// Bounds of the part of `tri` inside `cell` (empty when they do not meet):
-/// the triangle clipped by the cell's six planes (Sutherland–Hodgman) in
-/// double precision, rounded outwards to float and kept inside the cell.
-AABB clipped_bounds(const Triangle& tri, const AABB& cell) {
-    const AABB b = tri.bounds();
-    bool inside = true;
-    for (int a = 0; a < 3; ++a) inside = inside && b.lo[a] >= cell.lo[a] && b.hi[a] <= cell.hi[a];
-    if (inside) return b;
-
-    Vec3d poly[9] = {Vec3d(tri.p0), Vec3d(tri.p1), Vec3d(tri.p2)}, next[9];
-    int n = 3;
-    for (int a = 0; a < 3 && n > 0; ++a) {
-        for (int side = 0; side < 2 && n > 0; ++side) {
-            const double plane = side == 0 ? cell.lo[a] : cell.hi[a];
-            // A plane the whole triangle is inside leaves the polygon as it is.
-            if (side == 0 ? b.lo[a] >= cell.lo[a] : b.hi[a] <= cell.hi[a]) continue;
-            const auto in = [&](const Vec3d& p) { return side == 0 ? p[a] >= plane : p[a] <= plane; };
-            int m = 0;
-            for (int i = 0; i < n; ++i) {
-                const Vec3d& p = poly[i];
-                const Vec3d& q = poly[(i + 1) % n];
-                if (in(p)) next[m++] = p;
-                if (in(p) != in(q)) {
-                    Vec3d x = p + (q - p) * ((plane - p[a]) / (q[a] - p[a]));
-                    x[a] = plane;
-                    next[m++] = x;
-                }
-            }
-            std::copy(next, next + m, poly);
-            n = m;
-        }
-    }
-    AABB out;
-    if (n == 0) return out;
-    Vec3d lo = poly[0], hi = poly[0];
-    for (int i = 1; i < n; ++i) lo = min(lo, poly[i]), hi = max(hi, poly[i]);
-    for (int a = 0; a < 3; ++a) {
-        out.lo[a] = std::max(round_down(lo[a]), cell.lo[a]);
-        out.hi[a] = std::min(round_up(hi[a]), cell.hi[a]);
-    }
-    return out;
-}
-
 void add_events(std::uint32_t prim, const AABB& b, AxisEvents& events) {
     for (int a = 0; a < 3; ++a) {
         if (b.lo[a] == b.hi[a]) {
@@ -142,13 +83,6 @@ void merge_into(std::vector<Event>& sorted, const std::vector<Event>& added) {
     sorted.resize(i + j);
     for (std::size_t w = i + j; j > 0;) sorted[--w] = i > 0 && added[j - 1] < sorted[i - 1] ? sorted[--i] : added[--j];
 }
-
-struct Plane {
-    double cost = INFINITY;
-    int axis = 0;
-    float pos = 0;
-    Side planar_side = Side::left;
-};
 
 class SahBuilder {
 public:
@@ -180,7 +114,7 @@ private:
     /// all axes' events sorted together.
     Plane find_plane(const AxisEvents& events, const AABB& cell, std::size_t n) const {
         Plane best;
-        const double area = cell.half_area();
+        const SahCost::CellPrices prices = cost_.prices(cell);
         for (int axis = 0; axis < 3; ++axis) {
             const std::vector<Event>& e = events[axis];
             std::size_t n_left = 0, n_right = n;
@@ -193,21 +127,7 @@ private:
                 const std::size_t planar = by_type[std::size_t(EventType::planar)];
                 const std::size_t starting = by_type[std::size_t(EventType::start)];
                 n_right -= planar + ending;
-                if (pos > cell.lo[axis] && pos < cell.hi[axis]) {
-                    AABB left = cell, right = cell;
-                    left.hi[axis] = right.lo[axis] = pos;
-                    const double p_left = left.half_area() / area, p_right = right.half_area() / area;
-                    const auto cost = [&](std::size_t nl, std::size_t nr) {
-                        const double c = params_.traversal_cost +
-                                         params_.intersection_cost * (p_left * blocks(nl) + p_right * blocks(nr));
-                        return (nl == 0 || nr == 0) ? params_.empty_factor * c : c;
-                    };
-                    const double with_left = cost(n_left + planar, n_right);
-                    const double with_right = cost(n_left, n_right + planar);
-                    const Side side = with_left < with_right ? Side::left : Side::right;
-                    const double c = std::min(with_left, with_right);
-                    if (c < best.cost || (c == best.cost && pos < best.pos)) best = {c, axis, pos, side};
-                }
+                prices.offer(axis, pos, n_left, n_right, planar, best);
                 n_left += starting + planar;
             }
         }
@@ -274,12 +194,9 @@ private:
         return {n_left, n_right};
     }
 
-    /// What testing n triangles costs, in triangle tests (KdBuildParams::block).
-    double blocks(std::size_t n) const { return double((n + params_.block - 1) / params_.block); }
-
     void build(const AxisEvents& events, const AABB& cell, std::size_t n, int depth) {
         const Plane plane = depth < max_depth_ && cell.half_area() > 0 ? find_plane(events, cell, n) : Plane{};
-        if (!(plane.cost < params_.intersection_cost * blocks(n))) return make_leaf(events[0]);
+        if (!(plane.cost < cost_.leaf(n))) return make_leaf(events[0]);
 
         classify(events[plane.axis], plane);
         AABB left_cell = cell, right_cell = cell;
@@ -306,6 +223,7 @@ private:
     };
 
     const KdBuildParams& params_;
+    const SahCost cost_{params_};
     std::vector<Triangle> tris_;  ///< by mesh index
     std::vector<Side> side_;      ///< by mesh index, valid during one split
     std::vector<Children> levels_;  ///< by depth; levels_[0].below holds the root's events
