@@ -12,6 +12,7 @@ add_library(accels STATIC
   kdtree/kdtree_build.cpp
   kdtree/spatial_median_builder.cpp
   kdtree/sah_builder.cpp
+  kdtree/binned_sah_builder.cpp
 )
 # Every include names its library from the project root ("accels/bvh/bvh.h").
 target_include_directories(accels PUBLIC ${PROJECT_SOURCE_DIR})

@@ -54,7 +54,7 @@ const std::vector<AcceleratorInfo>& accelerator_registry() {
         {"grid", "uniform grid, 3D-DDA traversal (Amanatides & Woo; compact cells of Lagae & Dutre)",
          grid_param_info(), kernel_templated<Grid>(), in_house(Robustness::always, {"grid:res=auto"})},
         {"kdtree", "kd-tree: spatial middle, object median (nth_element or median of medians) or SAH "
-         "(Wald & Havran 2006, perfect splits)", kdtree_params(), kernel_templated<KdTree>(),
+         "(Wald & Havran 2006, perfect splits; exact sweep or binned)", kdtree_params(), kernel_templated<KdTree>(),
          in_house(Robustness::always, {"kdtree:split=sah"})},
         {"bvh", "bounding volume hierarchy: median, binned SAH or sweep SAH build, binary or wide nodes",
          bvh_params(), make_bvh,

@@ -85,5 +85,6 @@ inline AABB hittable_bounds(const Mesh& mesh, std::span<const std::uint32_t> pri
 
 KdTreeData build_spatial_median(const Mesh& mesh, const KdBuildParams& params);
 KdTreeData build_sah(const Mesh& mesh, const KdBuildParams& params);
+KdTreeData build_binned_sah(const Mesh& mesh, const KdBuildParams& params);
 
 }  // namespace raybench

@@ -63,7 +63,7 @@ private:
 };
 static_assert(sizeof(KdNode) == 8);
 
-enum class KdSplit { spatial, median, mom, sah };
+enum class KdSplit { spatial, median, mom, sah, sah_binned };
 
 /// The deepest tree any builder makes (the traversal stack is sized by it).
 constexpr int kd_depth_limit = 63;
@@ -76,6 +76,8 @@ struct KdBuildParams {
     double traversal_cost = 15;     ///< K_T
     double intersection_cost = 20;  ///< K_I
     double empty_factor = 0.8;    ///< lambda: the cost of a split with one empty side is scaled by this
+    std::uint32_t bins = 32;        ///< sah_binned: equal slices per axis (at most one per triangle), their boundaries the candidate planes
+    std::uint32_t sweep_below = 0;  ///< sah_binned: cells of at most this many triangles try every plane
     /// Leaves are priced in blocks of this many triangles, rounded up (the
     /// leaf_block of the kernel: a pack of four tested at once costs one test).
     std::uint32_t block = 1;

@@ -11,14 +11,21 @@ std::vector<ParamInfo> kdtree_params() {
     return {
         {"split", "sah",
          "spatial = middle of the longest axis, median = object median (std::nth_element), mom = the same "
-         "median by median-of-medians selection, sah = Wald & Havran 2006 (perfect splits, O(N log N))",
-         {"spatial", "median", "mom", "sah"}},
+         "median by median-of-medians selection, sah = Wald & Havran 2006 (perfect splits, O(N log N)), "
+         "sah-binned = the same SAH at binned candidate planes (Shevtsov et al. 2007)",
+         {"spatial", "median", "mom", "sah", "sah-binned"}},
         kernel_param(),
         {"leaf", "8", "spatial/median/mom: largest leaf before a split is forced", {}, N::integer, 1, 1 << 20},
         {"depth", "0", "maximum depth, 0 = 8 + 1.3 log2(N)", {}, N::integer, 0, kd_depth_limit},
-        {"ct", "15", "sah: cost of a traversal step K_T", {}, N::real, 0, 1e6},
-        {"ci", "20", "sah: cost of a triangle test K_I", {}, N::real, 1e-6, 1e6},
-        {"empty", "0.8", "sah: factor lambda on the cost of a split with an empty side", {}, N::real, 0, 1},
+        {"ct", "15", "sah, sah-binned: cost of a traversal step K_T", {}, N::real, 0, 1e6},
+        {"ci", "20", "sah, sah-binned: cost of a triangle test K_I", {}, N::real, 1e-6, 1e6},
+        {"empty", "0.8", "sah, sah-binned: factor lambda on the cost of a split with an empty side", {}, N::real, 0, 1},
+        {"bins", "32",
+         "sah-binned: equal slices per axis (at most one per triangle of the cell), whose boundaries are the "
+         "candidate planes",
+         {}, N::integer, 2, 1024},
+        {"sweep", "0", "sah-binned: cells of at most this many triangles try every plane the exact sweep tries", {},
+         N::integer, 0, 4096},
     };
 }
 
@@ -28,12 +35,15 @@ KdBuildParams kdtree_build_params(const Spec& spec) {
     p.split = split == "spatial" ? KdSplit::spatial
               : split == "median" ? KdSplit::median
               : split == "mom"    ? KdSplit::mom
-                                  : KdSplit::sah;
+              : split == "sah"    ? KdSplit::sah
+                                  : KdSplit::sah_binned;
     p.leaf_size = std::uint32_t(spec.get_int("leaf"));
     p.max_depth = int(spec.get_int("depth"));
     p.traversal_cost = spec.get_real("ct");
     p.intersection_cost = spec.get_real("ci");
     p.empty_factor = spec.get_real("empty");
+    p.bins = std::uint32_t(spec.get_int("bins"));
+    p.sweep_below = std::uint32_t(spec.get_int("sweep"));
     p.block = leaf_block(spec.kernel());
     return p;
 }
@@ -74,7 +84,9 @@ struct StatsWalk {
 }  // namespace
 
 KdTreeData build_kdtree(const Mesh& mesh, const KdBuildParams& params) {
-    KdTreeData tree = params.split == KdSplit::sah ? build_sah(mesh, params) : build_spatial_median(mesh, params);
+    KdTreeData tree = params.split == KdSplit::sah          ? build_sah(mesh, params)
+                      : params.split == KdSplit::sah_binned ? build_binned_sah(mesh, params)
+                                                            : build_spatial_median(mesh, params);
     BuildStats& s = tree.stats;
     s.structure_bytes = tree.nodes.size() * sizeof(KdNode) + tree.prims.size() * sizeof(std::uint32_t);
     s.degenerate_triangles = mesh.degenerate_count();

@@ -1,6 +1,6 @@
 // kd-trees: every split and kernel against brute force, the median and
-// median-of-medians trees against each other, the BFPRT selection against
-// sorting, and the traversal's edge cases (zero direction components, origins
+// median-of-medians trees against each other, the binned SAH against the exact
+// sweep, the BFPRT selection against sorting, and the traversal's edge cases (zero direction components, origins
 // on split planes, flat scenes, short rays).
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@ using namespace raybench::testing;
 
 namespace {
 
-const char* const splits[] = {"spatial", "median", "mom", "sah"};
+const char* const splits[] = {"spatial", "median", "mom", "sah", "sah-binned"};
 const char* const kernels[] = {"mt", "wt", "mt64"};
 
 std::string kd_spec(const std::string& split, const std::string& kernel = "mt64") {
@@ -144,6 +144,12 @@ TEST(KdTree, TreesAreRealAndStatsConsistent) {
             EXPECT_GE(s.triangle_references, m.mesh.size() - m.mesh.degenerate_count());
             EXPECT_EQ(s.degenerate_triangles, m.mesh.degenerate_count());
             EXPECT_GT(s.sah_cost, 0);
+            // Every hittable triangle is in some leaf.
+            const KdTreeData tree = build_kdtree(m.mesh, kdtree_build_params(parse_spec(kd_spec(split))));
+            std::vector<std::uint32_t> in_leaves(tree.prims.begin(), tree.prims.end());
+            std::sort(in_leaves.begin(), in_leaves.end());
+            in_leaves.erase(std::unique(in_leaves.begin(), in_leaves.end()), in_leaves.end());
+            EXPECT_EQ(in_leaves, m.mesh.hittable_triangles());
             // Fewer triangle tests per ray than brute force, by far.
             const std::vector<Ray> rays = test_rays(m.mesh, 200, 12);
             TraversalCounts counts;
@@ -169,7 +175,7 @@ TEST(KdTree, EmptyLeavesAreMarkedInTheParentNotStored) {
             // Every node the stats count but the array lacks is an empty leaf.
             EXPECT_EQ(tree.stats.nodes - tree.nodes.size(), tree.stats.leaves - stored_leaves);
             EXPECT_EQ(references, tree.prims.size());
-            if (std::string(split) == "sah") {
+            if (std::string(split).starts_with("sah")) {
                 EXPECT_GT(tree.stats.leaves, stored_leaves);  // the empty bonus cuts off empty cells
             }
         }
@@ -256,6 +262,81 @@ TEST(KdTree, SahRootSplitIsTheCheapestCandidatePlane) {
             // So the root was split.
             EXPECT_LT(cheapest, params.intersection_cost * std::ceil(double(boxes.size()) / double(params.block)));
         }
+    }
+}
+
+// --- the binned SAH against the exact sweep ----------------------------------
+
+/// Meshes for the SAH tests: the agreement meshes, a flat one (a zero-width
+/// root cell) and axis-aligned faces (planar parts inside the cell).
+std::vector<NamedMesh> sah_test_meshes() {
+    std::vector<NamedMesh> meshes = test_meshes();
+    meshes.push_back({"flat", flat_grid()});
+    meshes.push_back({"city", generate("city", 1000, 6, {})});
+    return meshes;
+}
+
+TEST(KdTree, BinnedRootSplitIsTheCheapestBinBoundary) {
+    for (const NamedMesh& m : sah_test_meshes()) {
+        for (const char* costs : {"", ",bins=7", ",ct=1,ci=1", ",empty=1", ",kernel=wt"}) {
+            SCOPED_TRACE(m.name + costs);
+            const KdBuildParams params =
+                kdtree_build_params(parse_spec(std::string("kdtree:split=sah-binned,sweep=0") + costs));
+            const KdTreeData tree = build_kdtree(m.mesh, params);
+            const KdNode root = tree.nodes[0];
+            ASSERT_FALSE(root.is_leaf());
+            std::vector<AABB> boxes;
+            for (std::uint32_t t : m.mesh.hittable_triangles()) boxes.push_back(m.mesh.triangle(t).bounds());
+            // The boundaries of `bins` equal slices of the root cell, rounded to float.
+            double cheapest = INFINITY;
+            bool chosen_is_a_boundary = false;
+            for (int axis = 0; axis < 3; ++axis) {
+                const double lo = tree.bounds.lo[axis], step = (tree.bounds.hi[axis] - lo) / params.bins;
+                for (std::uint32_t i = 1; i < params.bins; ++i) {
+                    const float pos = float(lo + step * i);
+                    if (!(pos > tree.bounds.lo[axis] && pos < tree.bounds.hi[axis])) continue;
+                    cheapest = std::min(cheapest, brute_force_split_cost(boxes, tree.bounds, axis, pos, params));
+                    chosen_is_a_boundary |= axis == root.axis() && pos == root.split();
+                }
+            }
+            EXPECT_TRUE(chosen_is_a_boundary) << "axis " << root.axis() << " at " << root.split();
+            const double chosen = brute_force_split_cost(boxes, tree.bounds, root.axis(), root.split(), params);
+            EXPECT_LE(chosen, cheapest * (1 + 1e-6)) << "axis " << root.axis() << " at " << root.split();
+        }
+    }
+}
+
+TEST(KdTree, BinnedWithTheSweepEverywhereBuildsTheExactTree) {
+    // Every cell trying the exact sweep's planes with the same costs and
+    // partition: node for node the exact builder's tree.
+    for (const NamedMesh& m : sah_test_meshes()) {
+        for (const char* costs : {"", ",empty=1", ",kernel=wt", ",depth=6"}) {
+            SCOPED_TRACE(m.name + costs);
+            const KdTreeData exact = build_kdtree(m.mesh, kdtree_build_params(parse_spec(std::string("kdtree:split=sah") + costs)));
+            const KdTreeData binned = build_kdtree(
+                m.mesh, kdtree_build_params(parse_spec(std::string("kdtree:split=sah-binned,sweep=4096") + costs)));
+            EXPECT_GT(exact.nodes.size(), 10u);
+            EXPECT_TRUE(exact.nodes == binned.nodes);
+            EXPECT_TRUE(exact.prims == binned.prims);
+        }
+    }
+}
+
+TEST(KdTree, BinnedTreeCostsLittleMoreThanTheExactOne) {
+    // Bin boundaries cut through rows of a regular mesh that the sweep's
+    // planes pass between (the terrain's 1.46x); sweeping the small cells
+    // mends most of that.
+    std::vector<NamedMesh> meshes = sah_test_meshes();
+    meshes.push_back({"bumpy sphere", generate("sphere", 5000, 7, {{"bumps", "0.05"}})});
+    meshes.push_back({"small soup", generate("soup", 5000, 8, {{"size", "0.05"}})});
+    const auto cost = [](const Mesh& mesh, const std::string& spec) {
+        return build_kdtree(mesh, kdtree_build_params(parse_spec(spec))).stats.sah_cost;
+    };
+    for (const NamedMesh& m : meshes) {
+        SCOPED_TRACE(m.name);
+        const double exact = cost(m.mesh, "kdtree:split=sah");
+        EXPECT_LE(cost(m.mesh, "kdtree:split=sah-binned,sweep=0"), 1.5 * exact);
+        EXPECT_LE(cost(m.mesh, "kdtree:split=sah-binned,sweep=64"), 1.1 * exact);
     }
 }
 

@@ -1,0 +1,242 @@
+// The kd-tree SAH of sah_builder.cpp with binned candidate planes, after
+// Shevtsov, Soupikov & Kapustin 2007 ("Highly parallel fast kd-tree
+// construction for interactive ray tracing of dynamic scenes", min-max
+// binning): per axis, the cell is cut into `bins` equal slices (no more than
+// it has triangles: a small cell has few planes worth trying, and the slices
+// cost time per cell), and one pass over the cell's triangles counts, per
+// slice, the parts that start in it and those that end in it; a prefix sum
+// then gives the triangles on each side of every boundary between slices,
+// which are the candidate planes. No sorting, so a node costs O(N + bins) and
+// the build O(N log N).
+//
+// Everything else is the exact builder's (sah.h): each triangle reference
+// carries the bounds of its part inside the cell (perfect splits), planes are
+// priced by the same cost and ties broken the same way, and the references
+// are partitioned exactly against the chosen plane: to one side when the part
+// ends at or before it or starts at or after it, else clipped to each child.
+// The counts are exact too (slice k is [edge k, edge k+1) for starts and
+// (edge k, edge k+1] for ends, found by a guess corrected against the edges'
+// floats), so each candidate costs what the exact sweep would price it at.
+//
+// Small cells are cheap to sweep exactly: a cell of at most `sweep`
+// triangles tries its triangles' bounds instead of the slices' boundaries,
+// every plane the exact sweep tries, and picks the same one (the hybrid of
+// Popov et al. 2006, "Experiences with streaming construction of SAH
+// kd-trees", which bins only the large nodes).
+#include <algorithm>
+#include <array>
+
+#include "accels/kdtree/builder.h"
+#include "accels/kdtree/sah.h"
+
+namespace raybench {
+namespace {
+
+/// A triangle in a cell: the bounds of its part inside the cell.
+struct Ref {
+    AABB bounds;
+    std::uint32_t prim;
+};
+
+/// One axis' candidate planes and counts. `edges` runs from -inf to +inf with
+/// the candidate positions, non-decreasing, in between: slice k lies between
+/// edges k and k+1.
+class AxisBins {
+public:
+    /// Equal slices of [lo, hi].
+    void uniform(float lo, float hi, std::uint32_t bins) {
+        if (!(hi > lo)) bins = 1;  // a flat cell: no plane inside it
+        edges_.resize(bins + 1);
+        edges_.front() = -INFINITY;
+        edges_.back() = INFINITY;
+        const double step = (double(hi) - lo) / bins;
+        for (std::uint32_t i = 1; i < bins; ++i) edges_[i] = float(lo + step * i);
+        lo_ = lo;
+        scale_ = float(bins) / (hi - lo);
+        if (!std::isfinite(scale_)) scale_ = 0;  // a flat or tiny cell: the walk below finds the slice
+        reset_counts();
+    }
+    /// Counts a part spanning [lo, hi] on this axis (inside the cell).
+    void add(float lo, float hi) {
+        const std::size_t first = slice_of_start(lo);
+        ++slices_[first].starts;
+        ++slices_[slice_of_end(hi)].ends;
+        if (lo == hi && lo == edges_[first]) ++slices_[first].planar;
+    }
+
+    /// Offers the distinct edges as planes: below one the parts that start
+    /// before it, above it those that end after it, and those lying in it.
+    /// Between two edges with only empty slices between them the counts are
+    /// the same, so the cost is linear in the position and the cheaper end
+    /// is an edge of a non-empty slice: only those are offered.
+    void offer_planes(const SahCost::CellPrices& prices, int axis, std::size_t n, Plane& best) const {
+        std::size_t n_left = 0, n_right = n;
+        for (std::size_t i = 1; i < slices_.size(); ++i) {
+            const Slice& below = slices_[i - 1];
+            n_left += below.starts;
+            n_right -= below.ends;
+            if ((below.is_empty() && slices_[i].is_empty()) || !(edges_[i] < edges_[i + 1])) continue;
+            prices.offer(axis, edges_[i], n_left, n_right, slices_[i].planar, best);
+        }
+    }
+
+private:
+    struct Slice {
+        std::uint32_t starts, ends, planar;  ///< planar: parts lying in the slice's lower edge
+        bool is_empty() const { return (starts | ends) == 0; }  // a planar part also starts here
+    };
+
+    void reset_counts() {
+        slices_.assign(edges_.size() - 1, Slice{0, 0, 0});
+        last_slice_ = float(slices_.size() - 1);
+    }
+    /// Any slice: the two functions below walk from it to the right one.
+    std::size_t guess(float x) const {
+        return std::size_t(std::min((x - lo_) * scale_, last_slice_));  // x >= lo_: never negative
+    }
+    /// The k with edge k <= x < edge k+1.
+    std::size_t slice_of_start(float x) const {
+        std::size_t k = guess(x);
+        while (x < edges_[k]) --k;
+        while (x >= edges_[k + 1]) ++k;
+        return k;
+    }
+    /// The k with edge k < x <= edge k+1.
+    std::size_t slice_of_end(float x) const {
+        std::size_t k = guess(x);
+        while (x <= edges_[k]) --k;
+        while (x > edges_[k + 1]) ++k;
+        return k;
+    }
+
+    std::vector<float> edges_;
+    std::vector<Slice> slices_;
+    float lo_ = 0, scale_ = 0;  ///< uniform slices: edge i is about lo + i / scale
+    float last_slice_ = 0;
+};
+
+class BinnedSahBuilder {
+public:
+    BinnedSahBuilder(const Mesh& mesh, const KdBuildParams& params) : mesh_(mesh), params_(params) {
+        const std::vector<std::uint32_t> prims = mesh.hittable_triangles();
+        root_ = hittable_bounds(mesh, prims);
+        max_depth_ = max_depth_for(params, prims.size());
+        // Per depth, the children's references of the split on the current
+        // path: reused from node to node, so the build allocates only while
+        // they grow.
+        levels_.resize(std::size_t(max_depth_) + 1);
+        std::vector<Ref>& root = levels_[0].below;
+        root.reserve(prims.size());
+        for (std::uint32_t p : prims) root.push_back({mesh.triangle(p).bounds(), p});
+        build(root, root_, 0);
+    }
+
+    KdTreeData finish() && { return std::move(writer_).finish(root_); }
+
+private:
+    Plane find_plane(std::span<const Ref> refs, const AABB& cell) {
+        Plane best;
+        const SahCost::CellPrices prices = cost_.prices(cell);
+        if (refs.size() <= params_.sweep_below) {
+            for (int a = 0; a < 3; ++a) offer_every_bound(refs, prices, a, best);
+            return best;
+        }
+        const std::uint32_t bins = std::uint32_t(std::clamp<std::size_t>(refs.size(), 4, params_.bins));
+        for (int a = 0; a < 3; ++a) bins_[a].uniform(cell.lo[a], cell.hi[a], bins);
+        for (const Ref& r : refs)
+            for (int a = 0; a < 3; ++a) bins_[a].add(r.bounds.lo[a], r.bounds.hi[a]);
+        for (int a = 0; a < 3; ++a) bins_[a].offer_planes(prices, a, refs.size(), best);
+        return best;
+    }
+
+    /// The exact sweep's candidates on one axis, each part's bounds, counted
+    /// by comparing with every part: O(n^2), but branch-free loops over two
+    /// arrays that the compiler vectorises, cheaper for a small cell than
+    /// sorting. The order of the offers does not matter: the lowest (cost,
+    /// position) wins whatever the order.
+    void offer_every_bound(std::span<const Ref> refs, const SahCost::CellPrices& prices, int axis, Plane& best) {
+        lo_.clear();
+        hi_.clear();
+        for (const Ref& r : refs) {
+            lo_.push_back(r.bounds.lo[axis]);
+            hi_.push_back(r.bounds.hi[axis]);
+        }
+        const std::size_t n = refs.size();
+        for (const std::vector<float>* bounds : {&lo_, &hi_})
+            for (const float pos : *bounds) {
+                std::size_t n_left = 0, n_right = 0, planar = 0;
+                for (std::size_t i = 0; i < n; ++i) {
+                    n_left += lo_[i] < pos;
+                    n_right += hi_[i] > pos;
+                    planar += (lo_[i] == pos) & (hi_[i] == pos);
+                }
+                prices.offer(axis, pos + 0.0f, n_left, n_right, planar, best);  // -0 + 0 = +0, as the sweep's events
+            }
+    }
+
+    void build(std::span<const Ref> refs, const AABB& cell, int depth) {
+        const Plane plane = depth < max_depth_ && cell.half_area() > 0 ? find_plane(refs, cell) : Plane{};
+        if (!(plane.cost < cost_.leaf(refs.size()))) return make_leaf(refs);
+
+        AABB left_cell = cell, right_cell = cell;
+        left_cell.hi[plane.axis] = right_cell.lo[plane.axis] = plane.pos;
+        Children& children = levels_[std::size_t(depth) + 1];
+        split(refs, plane, left_cell, right_cell, children.below, children.above);
+
+        const std::uint32_t node = writer_.inner(plane.axis, plane.pos);
+        build(children.below, left_cell, depth + 1);
+        writer_.start_above(node);
+        build(children.above, right_cell, depth + 1);
+    }
+
+    /// The exact builder's classification (its Algorithm 5), on the bounds.
+    void split(std::span<const Ref> refs, const Plane& plane, const AABB& left_cell, const AABB& right_cell,
+               std::vector<Ref>& left, std::vector<Ref>& right) const {
+        left.clear();
+        right.clear();
+        const int a = plane.axis;
+        const float s = plane.pos;
+        for (const Ref& r : refs) {
+            const float lo = r.bounds.lo[a], hi = r.bounds.hi[a];
+            if (lo == hi ? lo < s || (lo == s && plane.planar_side == Side::left) : hi <= s) {
+                left.push_back(r);
+            } else if (lo >= s) {
+                right.push_back(r);
+            } else {
+                const Triangle tri = mesh_.triangle(r.prim);
+                if (const AABB b = clipped_bounds(tri, left_cell); !b.is_empty()) left.push_back({b, r.prim});
+                if (const AABB b = clipped_bounds(tri, right_cell); !b.is_empty()) right.push_back({b, r.prim});
+            }
+        }
+    }
+
+    void make_leaf(std::span<const Ref> refs) {
+        leaf_.clear();
+        for (const Ref& r : refs) leaf_.push_back(r.prim);
+        std::sort(leaf_.begin(), leaf_.end());
+        writer_.leaf(leaf_);
+    }
+
+    struct Children {
+        std::vector<Ref> below, above;
+    };
+
+    const Mesh& mesh_;
+    const KdBuildParams& params_;
+    const SahCost cost_{params_};
+    std::array<AxisBins, 3> bins_;  ///< scratch of find_plane
+    std::vector<float> lo_, hi_;    ///< scratch of offer_every_bound: one axis' bounds
+    std::vector<Children> levels_;  ///< by depth; levels_[0].below holds the root's references
+    std::vector<std::uint32_t> leaf_;
+    AABB root_;
+    int max_depth_ = 0;
+    KdTreeWriter writer_;
+};
+
+}  // namespace
+
+KdTreeData build_binned_sah(const Mesh& mesh, const KdBuildParams& params) {
+    return BinnedSahBuilder(mesh, params).finish();
+}
+
+}  // namespace raybench
