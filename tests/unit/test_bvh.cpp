@@ -716,6 +716,18 @@ TYPED_TEST(TrianglePackLanes, MatchTheScalarKernelBitForBit) {
     EXPECT_GT(hits, tested / 20);
 }
 
+/// The watertight kernel's edge functions of `t` for `ray`, in float and
+/// recomputed exactly: where the float ones are 0, the kernel decides in double.
+auto edge_functions_of(const Ray& ray, const Triangle& t) {
+    const auto r = Watertight::prepare(ray);
+    const auto sheared = [&](const Vec3f& p) {
+        const Vec3f d = Watertight::relative(r, p);
+        return Watertight::shear(d.x, d.y, d.z, r.sx, r.sy);
+    };
+    const auto a = sheared(t.p0), b = sheared(t.p1), c = sheared(t.p2);
+    return std::pair(Watertight::edge_functions(a, b, c), Watertight::exact_edge_functions(a, b, c));
+}
+
 TYPED_TEST(TrianglePackLanes, MatchOnRaysThroughSharedEdgesAndVertices) {
     // A 4 x 4 grid of unit squares in z = 0, two triangles each (eight packs),
     // and rays through its vertices and edge midpoints, straight down and
@@ -743,13 +755,8 @@ TYPED_TEST(TrianglePackLanes, MatchOnRaysThroughSharedEdgesAndVertices) {
                 ++rays;
                 if constexpr (std::is_same_v<TypeParam, Watertight>) {
                     EXPECT_GT(hits, 0u) << where << " fell through";
-                    const auto r = Watertight::prepare(ray);
                     for (const Triangle& t : tris) {
-                        const auto sheared = [&](const Vec3f& p) {
-                            const Vec3f d = Watertight::relative(r, p);
-                            return Watertight::shear(d.x, d.y, d.z, r.sx, r.sy);
-                        };
-                        const auto e = Watertight::edge_functions(sheared(t.p0), sheared(t.p1), sheared(t.p2));
+                        const auto e = edge_functions_of(ray, t).first;
                         exact_zeros += e.u == 0 || e.v == 0 || e.w == 0;
                     }
                 }
@@ -792,14 +799,8 @@ TYPED_TEST(TrianglePackLanes, MatchOnRaysThroughAFansCentre) {
                 if (aim < 2) {
                     EXPECT_GT(hits, 0u) << where << " fell through";
                 }
-                const auto r = Watertight::prepare(ray);
                 for (const Triangle& t : tris) {
-                    const auto sheared = [&](const Vec3f& p) {
-                        const Vec3f d = Watertight::relative(r, p);
-                        return Watertight::shear(d.x, d.y, d.z, r.sx, r.sy);
-                    };
-                    const auto a = sheared(t.p0), b = sheared(t.p1), c = sheared(t.p2);
-                    const auto e = Watertight::edge_functions(a, b, c), exact = Watertight::exact_edge_functions(a, b, c);
+                    const auto [e, exact] = edge_functions_of(ray, t);
                     rounded_to_zero += (e.u == 0 && exact.u != 0) || (e.v == 0 && exact.v != 0) ||
                                        (e.w == 0 && exact.w != 0);
                 }

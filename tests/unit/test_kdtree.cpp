@@ -237,36 +237,6 @@ double brute_force_split_cost(std::span<const AABB> boxes, const AABB& cell, int
     return std::min(cost(left + in_plane, right), cost(left, right + in_plane));
 }
 
-TEST(KdTree, SahRootSplitIsTheCheapestCandidatePlane) {
-    std::vector<NamedMesh> meshes = test_meshes();
-    meshes.push_back({"flat", flat_grid()});
-    meshes.push_back({"city", generate("city", 1000, 6, {})});  // axis-aligned faces: planar events inside the cell
-    for (const NamedMesh& m : meshes) {
-        for (const char* costs : {"", ",ct=1,ci=1", ",empty=1", ",kernel=mt64"}) {
-            SCOPED_TRACE(m.name + costs);
-            const KdBuildParams params = kdtree_build_params(parse_spec(std::string("kdtree:split=sah") + costs));
-            const KdTreeData tree = build_kdtree(m.mesh, params);
-            const KdNode root = tree.nodes[0];
-            ASSERT_FALSE(root.is_leaf());
-            std::vector<AABB> boxes;
-            for (std::uint32_t t : m.mesh.hittable_triangles()) boxes.push_back(m.mesh.triangle(t).bounds());
-            double cheapest = INFINITY;
-            for (int axis = 0; axis < 3; ++axis)
-                for (const AABB& b : boxes)
-                    for (float pos : {b.lo[axis], b.hi[axis]})
-                        if (pos > tree.bounds.lo[axis] && pos < tree.bounds.hi[axis])
-                            cheapest = std::min(cheapest, brute_force_split_cost(boxes, tree.bounds, axis, pos, params));
-            const double chosen = brute_force_split_cost(boxes, tree.bounds, root.axis(), root.split(), params);
-            EXPECT_LE(chosen, cheapest * (1 + 1e-6)) << "axis " << root.axis() << " at " << root.split();
-            EXPECT_EQ(params.block, std::string(costs) == ",kernel=mt64" ? 1u : 4u);  // mt tests four at once
-            // So the root was split.
-            EXPECT_LT(cheapest, params.intersection_cost * std::ceil(double(boxes.size()) / double(params.block)));
-        }
-    }
-}
-
-// --- the binned SAH against the exact sweep ----------------------------------
-
 /// Meshes for the SAH tests: the agreement meshes, a flat one (a zero-width
 /// root cell) and axis-aligned faces (planar parts inside the cell).
 std::vector<NamedMesh> sah_test_meshes() {
@@ -276,32 +246,64 @@ std::vector<NamedMesh> sah_test_meshes() {
     return meshes;
 }
 
+/// Builds `spec` on `mesh` and checks that its root split costs no more, by
+/// brute force, than the cheapest plane of `candidates(bounds, axis, boxes,
+/// params)` strictly inside the root cell, and that it is one of them.
+template <class Candidates>
+void expect_the_root_split_is_the_cheapest(const Mesh& mesh, const std::string& spec, Candidates candidates) {
+    const KdBuildParams params = kdtree_build_params(parse_spec(spec));
+    const KdTreeData tree = build_kdtree(mesh, params);
+    const KdNode root = tree.nodes[0];
+    ASSERT_FALSE(root.is_leaf());
+    std::vector<AABB> boxes;
+    for (std::uint32_t t : mesh.hittable_triangles()) boxes.push_back(mesh.triangle(t).bounds());
+    double cheapest = INFINITY;
+    bool chosen_is_a_candidate = false;
+    for (int axis = 0; axis < 3; ++axis)
+        for (float pos : candidates(tree.bounds, axis, boxes, params))
+            if (pos > tree.bounds.lo[axis] && pos < tree.bounds.hi[axis]) {
+                cheapest = std::min(cheapest, brute_force_split_cost(boxes, tree.bounds, axis, pos, params));
+                chosen_is_a_candidate |= axis == root.axis() && pos == root.split();
+            }
+    EXPECT_TRUE(chosen_is_a_candidate) << "axis " << root.axis() << " at " << root.split();
+    const double chosen = brute_force_split_cost(boxes, tree.bounds, root.axis(), root.split(), params);
+    EXPECT_LE(chosen, cheapest * (1 + 1e-6)) << "axis " << root.axis() << " at " << root.split();
+    // So the root was split.
+    EXPECT_LT(cheapest, params.intersection_cost * std::ceil(double(boxes.size()) / double(params.block)));
+}
+
+TEST(KdTree, SahRootSplitIsTheCheapestCandidatePlane) {
+    // The exact sweep's candidates: every triangle's bounds.
+    const auto bounds = [](const AABB&, int axis, const std::vector<AABB>& boxes, const KdBuildParams&) {
+        std::vector<float> planes;
+        for (const AABB& b : boxes) planes.insert(planes.end(), {b.lo[axis], b.hi[axis]});
+        return planes;
+    };
+    for (const NamedMesh& m : sah_test_meshes()) {
+        for (const char* costs : {"", ",ct=1,ci=1", ",empty=1", ",kernel=mt64"}) {
+            SCOPED_TRACE(m.name + costs);
+            expect_the_root_split_is_the_cheapest(m.mesh, std::string("kdtree:split=sah") + costs, bounds);
+            const KdBuildParams params = kdtree_build_params(parse_spec(std::string("kdtree:split=sah") + costs));
+            EXPECT_EQ(params.block, std::string(costs) == ",kernel=mt64" ? 1u : 4u);  // mt tests four at once
+        }
+    }
+}
+
+// --- the binned SAH against the exact sweep ----------------------------------
+
 TEST(KdTree, BinnedRootSplitIsTheCheapestBinBoundary) {
+    // The boundaries of `bins` equal slices of the root cell, rounded to float.
+    const auto boundaries = [](const AABB& cell, int axis, const std::vector<AABB>&, const KdBuildParams& params) {
+        std::vector<float> planes;
+        const double lo = cell.lo[axis], step = (cell.hi[axis] - lo) / params.bins;
+        for (std::uint32_t i = 1; i < params.bins; ++i) planes.push_back(float(lo + step * i));
+        return planes;
+    };
     for (const NamedMesh& m : sah_test_meshes()) {
         for (const char* costs : {"", ",bins=7", ",ct=1,ci=1", ",empty=1", ",kernel=wt"}) {
             SCOPED_TRACE(m.name + costs);
-            const KdBuildParams params =
-                kdtree_build_params(parse_spec(std::string("kdtree:split=sah-binned,sweep=0") + costs));
-            const KdTreeData tree = build_kdtree(m.mesh, params);
-            const KdNode root = tree.nodes[0];
-            ASSERT_FALSE(root.is_leaf());
-            std::vector<AABB> boxes;
-            for (std::uint32_t t : m.mesh.hittable_triangles()) boxes.push_back(m.mesh.triangle(t).bounds());
-            // The boundaries of `bins` equal slices of the root cell, rounded to float.
-            double cheapest = INFINITY;
-            bool chosen_is_a_boundary = false;
-            for (int axis = 0; axis < 3; ++axis) {
-                const double lo = tree.bounds.lo[axis], step = (tree.bounds.hi[axis] - lo) / params.bins;
-                for (std::uint32_t i = 1; i < params.bins; ++i) {
-                    const float pos = float(lo + step * i);
-                    if (!(pos > tree.bounds.lo[axis] && pos < tree.bounds.hi[axis])) continue;
-                    cheapest = std::min(cheapest, brute_force_split_cost(boxes, tree.bounds, axis, pos, params));
-                    chosen_is_a_boundary |= axis == root.axis() && pos == root.split();
-                }
-            }
-            EXPECT_TRUE(chosen_is_a_boundary) << "axis " << root.axis() << " at " << root.split();
-            const double chosen = brute_force_split_cost(boxes, tree.bounds, root.axis(), root.split(), params);
-            EXPECT_LE(chosen, cheapest * (1 + 1e-6)) << "axis " << root.axis() << " at " << root.split();
+            expect_the_root_split_is_the_cheapest(m.mesh, std::string("kdtree:split=sah-binned,sweep=0") + costs,
+                                                  boundaries);
         }
     }
 }
