@@ -209,7 +209,7 @@ private:
         if (!cut) return s;
         const std::array<NodeBounds, 2> sides = sides_of(*cut, begin, end);
         s.children = std::make_unique<std::array<Subtree, 2>>();
-        auto& [left, right] = *s.children;
+        Subtree &left = (*s.children)[0], &right = (*s.children)[1];  // not bindings: clang 14 cannot capture those
         tbb::parallel_invoke([&] { left = build(begin, cut->at, depth + 1, sides[0]); },
                              [&] { right = build(cut->at, end, depth + 1, sides[1]); });
         s.slots = 2 + left.slots + right.slots;
@@ -263,7 +263,7 @@ private:
         if (s.children) {
             out[at] = s.nodes[0];
             out[at].index = below;
-            auto& [left, right] = *s.children;
+            Subtree &left = (*s.children)[0], &right = (*s.children)[1];
             tbb::parallel_invoke([&] { lay_out(left, out, below, below + 2); },
                                  [&] { lay_out(right, out, below + 1, below + 2 + left.slots); });
             return;
