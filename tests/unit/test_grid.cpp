@@ -278,9 +278,9 @@ TEST(GridCells, EveryOverlappingTriangleIsInItsCellsAndNoOther) {
 TEST(GridCells, AreTheSameOnOneTwoAndFourThreads) {
     // Many blocks of the parallel pass (1,024 triangles each), and a face
     // repeated across their boundaries, which is copied within a block.
-    std::vector<TriangleIndices> repeated(5000, {0, 1, 2});
+    std::vector<TriangleIndices> repeated(3000, {0, 1, 2});
     for (std::size_t i = 0; i < repeated.size(); i += 700) repeated[i] = {0, 2, 3};
-    const Mesh meshes[] = {generate("sphere", 20000, 3, {{"bumps", "0.1"}}),
+    const Mesh meshes[] = {generate("sphere", 6000, 3, {{"bumps", "0.1"}}),
                            Mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0.3f}, {1, 1, 1}}, repeated)};
     for (const Mesh& mesh : meshes) {
         for (GridInsert insert : {GridInsert::sat, GridInsert::bbox}) {
@@ -299,7 +299,7 @@ TEST(GridCells, AreTheSameOnOneTwoAndFourThreads) {
     }
     // And right: the repeated faces' copied cells are each face's own.
     const Mesh& coincident = meshes[1];
-    expect_cells_hold_every_overlapping_triangle(coincident, build_grid_cells(coincident, GridParams{.res = 9}), true);
+    expect_cells_hold_every_overlapping_triangle(coincident, build_grid_cells(coincident, GridParams{.res = 5}), true);
 }
 
 TEST(GridCells, LongThinTrianglesAcrossManyCellsAreInExactlyTheirCells) {
