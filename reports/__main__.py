@@ -223,6 +223,8 @@ def main(argv=None):
     except (ResultsError, HistoryError) as e:
         print(f"reports {args.command}: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader of stdout left (`| head`): not an error of the command
+        raise
     except OSError as e:  # a file the command reads or writes, without a message of its own: one line all the same
         print(f"reports {args.command}: {e.filename or ''}{': ' if e.filename else ''}{e.strerror or e}",
               file=sys.stderr)
@@ -246,14 +248,20 @@ def _raise_signalled(signum, _frame):
 def run_command():
     """main() as a process: a signal ends it after the cleanup, by the
     signal's default action (as raybench does; the shell says 128 + N) and
-    without a traceback. An ignored signal stays ignored (nohup)."""
+    without a traceback. An ignored signal stays ignored (nohup). Output
+    into a pipe whose reader has left ends it as SIGPIPE ends any program,
+    silently."""
     for sig in (signal.SIGTERM, signal.SIGHUP):
         if signal.getsignal(sig) is not signal.SIG_IGN:
             signal.signal(sig, _raise_signalled)
     try:
-        return main()
-    except (KeyboardInterrupt, Signalled) as e:
-        signum = e.signum if isinstance(e, Signalled) else signal.SIGINT
+        code = main()
+        sys.stdout.flush()  # here, not at exit, where a reader that left could not be handled
+        return code
+    except (KeyboardInterrupt, Signalled, BrokenPipeError) as e:
+        signum = {KeyboardInterrupt: signal.SIGINT, BrokenPipeError: signal.SIGPIPE}.get(type(e)) or e.signum
+        # Python's own flush of stdout at exit would fail again.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         signal.signal(signum, signal.SIG_DFL)
         os.kill(os.getpid(), signum)
         raise  # not reached: the signal's default action ends the process

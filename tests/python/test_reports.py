@@ -275,6 +275,18 @@ def test_a_signal_leaves_the_old_report_and_no_temporary_folder(report, results_
     assert sorted(os.listdir(tmp_path)) == ["report"] and sorted(os.listdir(out)) == before
 
 
+def test_output_into_a_closed_pipe_ends_the_command_silently(results_file):
+    # `reports table ... | head -1` where head has already left.
+    read, write = os.pipe()
+    os.close(read)
+    table = subprocess.Popen([sys.executable, "-m", "reports", "table", results_file], cwd=REPO, stdout=write,
+                             stderr=subprocess.PIPE, text=True,
+                             preexec_fn=lambda: signal.signal(signal.SIGPIPE, signal.SIG_DFL))
+    os.close(write)
+    _, stderr = table.communicate(timeout=60)
+    assert table.returncode == -signal.SIGPIPE and stderr == "", stderr
+
+
 CHROMIUM = ["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
             "--disable-component-update", "--disable-sync", "--no-first-run", "--enable-logging=stderr", "--v=0"]
 
