@@ -39,6 +39,7 @@
 #include "accels/core/excerpt.h"
 #include "accels/core/ray.h"
 #include "datasets_gen/atomic_file.h"
+#include "datasets_gen/read_text.h"
 
 namespace raybench {
 namespace {
@@ -732,7 +733,10 @@ Mesh read_mesh(const std::string& path) {
     const std::string ext = extension_of(file, path, false);
     std::ifstream in(path, std::ios::binary);
     if (!in) file.fail(fs::exists(path) ? "cannot open the file" : "no such file");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // An OBJ is text throughout; the other formats may be binary, which has no lines.
+    const auto fail = [&](const std::string& what) { file.fail(what); };
+    const std::string text = ext == ".obj" ? read_text(in, "an OBJ mesh", fail)
+                                           : std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     if (in.bad()) file.fail("read error");
     if (LineScanner::tokens(text).empty()) file.fail("empty file");
 

@@ -4,11 +4,11 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string_view>
 
 #include "accels/core/excerpt.h"
 #include "datasets_gen/atomic_file.h"
+#include "datasets_gen/read_text.h"
 
 namespace raybench {
 namespace {
@@ -49,8 +49,7 @@ std::vector<Ray> read_rays(const std::string& path) {
     auto fail = [&](const std::string& what) -> void { throw RayFileError(path + ": " + what); };
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(std::filesystem::exists(path) ? "cannot open the file" : "no such file");
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) fail("read error");
+    const std::string text = read_text(in, "a rays CSV file", fail);
 
     std::vector<Ray> rays;
     std::vector<std::string_view> fields;

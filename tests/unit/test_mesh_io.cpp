@@ -352,6 +352,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"float_indices.ply", typed_ply("float", "uchar", "float"), {"'vertex_indices'", "corner indices", "not 'float'"}},
         // What a message echoes of the file is short and printable.
         BadFile{"long.obj", "v 0 0 " + std::string(100000, 'x') + "\n", {"line 1", "'xxxx", "...' (100000 bytes)"}},
+        // Refused as it is read, long before the line's end (issue 15: a one-line 200 MB OBJ).
+        BadFile{"long_line.obj", "v 0 0 0\nv " + std::string(std::size_t(5) << 20, '1'),
+                {"line 2", "longer than 4194304 bytes", "'v 1111", "not an OBJ mesh"}},
         BadFile{"junk.off", std::string("\x7f" "ELF\x02\x01\x01\n", 8), {"line 1", "'\\x7fELF\\x02\\x01\\x01'"}},
         // Non-finite coordinates and ones Embree would ignore.
         BadFile{"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", {"line 2", "vertex 1", "non-finite"}},

@@ -151,6 +151,9 @@ INSTANTIATE_TEST_SUITE_P(
         // What a message echoes of the file is short and printable.
         BadFile{"token.csv", header + "0,0,0,1,0," + std::string(100000, '7') + "x\n",
                 {"line 2", "column dz", "'7777", "...' (100001 bytes)"}},
+        // Refused as it is read, long before the line's end: a one-line file is not read whole.
+        BadFile{"long_line.csv", header + std::string(std::size_t(5) << 20, '1'),
+                {"line 2", "longer than 4194304 bytes", "'1111", "not a rays CSV file"}},
         BadFile{"binary.csv", std::string("\x89PNG\r\n\x1a\n\0\0", 10), {"line 1", "'\\x89PNG'"}}),
     [](const ::testing::TestParamInfo<BadFile>& info) {
         std::string name = info.param.name;
