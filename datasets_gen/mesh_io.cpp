@@ -28,6 +28,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -471,32 +472,56 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
                 }
             }
     };
+    // OpenMesh reads the header as a stream of words, not lines, and loops
+    // forever on a word it cannot read where it expects a count. So each
+    // line must hold exactly the words its keyword takes: then the two
+    // readings agree, and every count OpenMesh reads is one checked here.
     LineScanner lines(text);
     std::string_view line;
     lines.next(line, false);
     if (LineScanner::tokens(line)[0] != "ply") file.fail("line 1: expected 'ply', found " + excerpt(line));
-    std::string format;
+    // PLY has one version; OpenMesh's reader never returns from some others.
+    const auto format_line = [&] {
+        const auto tok = lines.next(line, false) ? LineScanner::tokens(line) : std::vector<std::string_view>{};
+        if (tok.size() != 3 || tok[0] != "format" || tok[2] != "1.0")
+            file.fail_at(lines.line_number(), "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+        return std::string(tok[1]);
+    };
+    const std::string format = format_line();
     std::vector<Element> elements;
+    std::size_t end_header_at = 0;  // the offset of the end_header line
     for (;;) {
         if (!lines.next(line, false)) file.fail("truncated: the header has no end_header");
         const auto tok = LineScanner::tokens(line);
         const std::size_t n = lines.line_number();
-        if (tok[0] == "end_header") break;
-        if (tok[0] == "format") {
-            // PLY has one version; OpenMesh's reader never returns from some others.
-            if (tok.size() != 3 || tok[2] != "1.0")
-                file.fail_at(n, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
-            format = tok[1];
-        } else if (tok[0] == "element" && tok.size() >= 3) {
-            elements.push_back({std::string(tok[1]), file.number<std::size_t>(tok[2], n), {}});
-        } else if (tok[0] == "property" && tok.size() >= 3) {
+        const auto words = [&](std::size_t count, const char* form) {
+            if (tok.size() != count) file.fail_at(n, "expected '" + std::string(form) + "', found " + excerpt(line));
+        };
+        if (tok[0] == "end_header") {
+            words(1, "end_header");
+            end_header_at = std::size_t(line.data() - text.data());
+            break;
+        }
+        if (tok[0] == "element") {
+            words(3, "element NAME COUNT");
+            const auto count = file.number<std::size_t>(tok[2], n);
+            if (count > std::numeric_limits<std::uint32_t>::max())
+                file.fail_at(n, "element " + excerpt(tok[1]) + " declares " + std::to_string(count) +
+                                    " items, more than OpenMesh reads (2^32 - 1)");
+            elements.push_back({std::string(tok[1]), count, {}});
+        } else if (tok[0] == "property") {
             if (elements.empty()) file.fail_at(n, "property before any element");
-            const bool list = tok[1] == "list";
-            if (list && tok.size() < 5) file.fail_at(n, "a list property needs a count type, an item type and a name");
+            const bool list = tok.size() > 1 && tok[1] == "list";
+            words(list ? 5 : 3, list ? "property list COUNT_TYPE ITEM_TYPE NAME" : "property TYPE NAME");
             if (list) type_size(tok[3], n);
             elements.back().properties.push_back({std::string(tok.back()), list, type_size(tok[list ? 2 : 1], n),
                                                   std::string(tok[list ? 3 : 1]), list ? std::string(tok[2]) : ""});
-        } else if (tok[0] != "comment" && tok[0] != "obj_info") {
+        } else if (tok[0] == "obj_info") {
+            // OpenMesh reads its words as keywords.
+            for (const std::string_view word : std::span(tok).subspan(1))
+                if (word == "element" || word == "property" || word == "end_header" || word == "comment")
+                    file.fail_at(n, "obj_info holds the keyword " + excerpt(word));
+        } else if (tok[0] != "comment") {
             file.fail_at(n, "unexpected header line " + excerpt(line));
         }
     }
@@ -516,6 +541,15 @@ Declared scan_ply(const FileContext& file, std::string_view text) {
                 file.fail("element " + excerpt(e.name) + " declares " + std::to_string(e.count) + " items and no properties");
             counts.push_back({e.count, bytes, excerpt(e.name) + " elements"});
         }
+        // OpenMesh takes the body to start 12 bytes after the end of the
+        // line before end_header ("\nend_header\n"), or 14 after a "\r\n";
+        // blanks around end_header would have it read the body shifted.
+        std::size_t last_word_end = end_header_at;
+        while (last_word_end > 0 && std::isspace(static_cast<unsigned char>(text[last_word_end - 1]))) --last_word_end;
+        const bool crlf = text.substr(last_word_end, 2) == "\r\n";
+        if (last_word_end + (crlf ? 14 : 12) != text.size() - lines.rest().size())
+            file.fail_at(lines.line_number(), "binary PLY: blanks around 'end_header' (OpenMesh would misread the data "
+                                              "after it): expected a line of just 'end_header'");
         file.check_fits(lines.rest().size(), counts, "binary PLY");
         check_openmesh_reads(file, elements);
         return d;

@@ -338,11 +338,11 @@ INSTANTIATE_TEST_SUITE_P(
                                   std::string(36 + 16, '\0'),
                 {"line 1", "binary OFF is not read"}},
         // Header counts more than the file can hold: refused before anything is allocated.
-        BadFile{"huge_faces.ply", ply_binary_header("3", "1000000000000") + std::string(36, '\0'),
-                {"binary PLY", "1000000000000 'face' elements", "more than 36 bytes"}},
-        BadFile{"huge_vertices.ply", ply_binary_header("1000000000000", "1") + std::string(49, '\0'),
-                {"binary PLY", "1000000000000 'vertex' elements"}},
-        BadFile{"no_properties.ply", "ply\nformat binary_little_endian 1.0\nelement junk 99999999999\nend_header\n",
+        BadFile{"huge_faces.ply", ply_binary_header("3", "4000000000") + std::string(36, '\0'),
+                {"binary PLY", "4000000000 'face' elements", "more than 36 bytes"}},
+        BadFile{"huge_vertices.ply", ply_binary_header("4000000000", "1") + std::string(49, '\0'),
+                {"binary PLY", "4000000000 'vertex' elements"}},
+        BadFile{"no_properties.ply", "ply\nformat binary_little_endian 1.0\nelement junk 999999999\nend_header\n",
                 {"'junk'", "no properties"}},
         BadFile{"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty flaot x\nend_header\n0\n",
                 {"line 4", "unknown PLY type 'flaot'"}},
@@ -369,7 +369,17 @@ INSTANTIATE_TEST_SUITE_P(
                 {"line 6", "facet 0", "1.8e+18"}},
         // Not the format the extension says.
         BadFile{"header.off", "PFF\n3 1 0\n", {"line 1", "OFF header"}},
-        BadFile{"header.ply", "plyx\n", {"line 1", "'ply'"}}),
+        BadFile{"header.ply", "plyx\n", {"line 1", "'ply'"}},
+        // Headers OpenMesh reads word by word otherwise than line by line
+        // (a fuzzer's find: its reader looped forever on the first).
+        BadFile{"words.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\fjunk\nend_header\n",
+                {"line 4", "expected 'property TYPE NAME'"}},
+        BadFile{"format_later.ply", "ply\ncomment first\nformat ascii 1.0\n", {"line 2", "expected 'format"}},
+        BadFile{"count32.ply", "ply\nformat ascii 1.0\nelement vertex 4294967296\n", {"line 3", "more than OpenMesh reads"}},
+        BadFile{"obj_info.ply", "ply\nformat ascii 1.0\nobj_info element face 1\n", {"line 3", "'element'"}},
+        BadFile{"end_blank.ply", ply_binary_header("3", "1").insert(ply_binary_header("3", "1").size() - 1, " ") +
+                                     std::string(64, '\0'),
+                {"blanks around 'end_header'"}}),
     [](const ::testing::TestParamInfo<BadFile>& info) {
         std::string name = info.param.name;
         for (char& c : name)
