@@ -21,8 +21,8 @@ struct KernelInfo {
     KernelKind kind;
     const char* name;  ///< its value of `kernel=`
     const char* help;  ///< one line, for `raybench list`
-    /// Triangles the leaf test handles at once: a pack of four for the float
-    /// kernels (leaves/triangle_pack.h), one for the others.
+    /// Triangles the leaf test handles at once: a pack of four
+    /// (leaves/triangle_pack.h), or one.
     /// The SAH builders price a leaf in such blocks (Embree's blocked SAH).
     std::uint32_t leaf_block;
     /// No leaks through shared edges and vertices by construction.
@@ -33,8 +33,8 @@ struct KernelInfo {
 inline constexpr std::array<KernelInfo, 4> kernel_table{{
     {KernelKind::mt, "mt", "Moller-Trumbore (float)", 4, false},
     {KernelKind::wt, "wt", "watertight (Woop et al. 2013, float)", 4, true},
-    {KernelKind::mt64, "mt64", "Moller-Trumbore (double)", 1, false},
-    {KernelKind::wt64, "wt64", "watertight (double; the accuracy reference)", 1, true},
+    {KernelKind::mt64, "mt64", "Moller-Trumbore (double)", 4, false},
+    {KernelKind::wt64, "wt64", "watertight (double; the accuracy reference)", 4, true},
 }};
 
 constexpr bool kernel_table_in_enum_order() {

@@ -1,7 +1,7 @@
 #pragma once
-// Testing a run of triangles against one ray: the leaf loop that brute force,
-// grid cells, kd-tree and BVH leaves all share, over any range that gives
-// its i-th triangle and that triangle's mesh index.
+// Testing a run of triangles against one ray, one by one: the loop that brute
+// force and grid cells share (the trees' leaves test packs of four,
+// leaves/leaf_triangles.h).
 #include <cstdint>
 
 #include "accels/core/hit.h"
@@ -22,10 +22,9 @@ struct TriangleRange {
 };
 
 /// Updates `best` with any hit in [tmin, best.t] that is closer by
-/// `is_closer`; returns whether it did. `Range` is TriangleRange or the
-/// packed leaves' PackedTriangles (leaves/leaf_triangles.h).
-template <class Kernel, class Range, class Count>
-inline bool closest_in(const typename Kernel::RayData& ray, const Range& range, float tmin, Hit& best, Count& count) {
+/// `is_closer`; returns whether it did.
+template <class Kernel, class Count>
+inline bool closest_in(const typename Kernel::RayData& ray, const TriangleRange& range, float tmin, Hit& best, Count& count) {
     bool found = false;
     for (std::uint32_t i = 0; i < range.count; ++i) {
         count.triangle();
@@ -40,8 +39,8 @@ inline bool closest_in(const typename Kernel::RayData& ray, const Range& range, 
 }
 
 /// Whether any triangle of the run is hit in [tmin, tmax].
-template <class Kernel, class Range, class Count>
-inline bool any_in(const typename Kernel::RayData& ray, const Range& range, float tmin, float tmax, Count& count) {
+template <class Kernel, class Count>
+inline bool any_in(const typename Kernel::RayData& ray, const TriangleRange& range, float tmin, float tmax, Count& count) {
     for (std::uint32_t i = 0; i < range.count; ++i) {
         count.triangle();
         TriangleHit h;

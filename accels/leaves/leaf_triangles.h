@@ -2,12 +2,9 @@
 // What a BVH or a kd-tree keeps of the mesh: each leaf's triangles copied
 // into a run of triangle packs (triangle_pack.h), four to a pack, and the
 // leaf loops over them. A leaf test then reads its triangles in one run, not
-// through an index per triangle. A kernel whose leaf block in kernels/kernel.h
-// is the pack (the float kernels, Möller–Trumbore and watertight) tests a
-// pack at once, through its overload of `intersect(ray data, pack, tmin,
-// tmax)`; every other kernel takes the shared scalar loop
-// (kernels/triangle_range.h) over the same packs. The choice is made at
-// compile time on the kernel type.
+// through an index per triangle, and tests a pack at once through the
+// kernel's overload of `intersect(ray data, pack, tmin, tmax)`
+// (moller_trumbore_pack.h, watertight_pack.h).
 #include <algorithm>
 #include <bit>
 #include <concepts>
@@ -17,7 +14,6 @@
 #include "accels/core/hit.h"
 #include "accels/core/mesh.h"
 #include "accels/kernels/kernel.h"
-#include "accels/kernels/triangle_range.h"
 #include "accels/leaves/huge_page_allocator.h"
 #include "accels/leaves/moller_trumbore_pack.h"
 #include "accels/leaves/triangle_pack.h"
@@ -25,8 +21,8 @@
 
 namespace raybench {
 
-/// The `count` triangles of a leaf, from its first pack, as the scalar leaf
-/// loops and the tests see them.
+/// The `count` triangles of a leaf, from its first pack, one by one (as the
+/// tests see them).
 struct PackedTriangles {
     const TrianglePack* packs;
     std::uint32_t count;
@@ -39,28 +35,18 @@ inline std::uint32_t packs_for(std::uint32_t triangles) {
     return (triangles + TrianglePack::size - 1) / TrianglePack::size;
 }
 
-/// Whether the leaf loops test `Kernel` a pack at once: the same leaf block
-/// the SAH builders price leaves in, so the two cannot disagree.
-template <class Kernel>
-inline constexpr bool tests_packs = leaf_block(kernel_kind_v<Kernel>) == std::uint32_t(TrianglePack::size);
-static_assert(std::ranges::all_of(kernel_table,
-                                  [](const KernelInfo& k) {
-                                      return k.leaf_block == 1 || k.leaf_block == std::uint32_t(TrianglePack::size);
-                                  }),
-              "a leaf is tested a triangle or a pack at once");
-
-/// Whether `Kernel` has a test of a whole pack.
+/// Every kernel tests a leaf a pack at once, and the SAH builders price
+/// leaves in the same blocks, so the two cannot disagree.
 template <class Kernel>
 inline constexpr bool has_pack_test = requires(const typename Kernel::RayData& r, const TrianglePack& p) {
     { intersect(r, p, 0.0f, 0.0f) } -> std::same_as<PackHits>;
 };
 static_assert(std::ranges::all_of(kernel_table,
                                   [](const KernelInfo& k) {
-                                      return with_kernel(k.kind, []<class K>() {
-                                          return tests_packs<K> == has_pack_test<K>;
-                                      });
+                                      return k.leaf_block == std::uint32_t(TrianglePack::size) &&
+                                             with_kernel(k.kind, []<class K>() { return has_pack_test<K>; });
                                   }),
-              "a kernel is priced in packs exactly when it tests a pack at once");
+              "every kernel tests a pack at once and is priced in packs");
 
 /// Updates `best` with any hit among the `count` triangles packed from
 /// `packs` in [tmin, best.t] that is closer by `is_closer`; returns whether
@@ -68,39 +54,31 @@ static_assert(std::ranges::all_of(kernel_table,
 template <class Kernel, class Count>
 bool closest_in_packs(const typename Kernel::RayData& ray, const TrianglePack* packs, std::uint32_t count, float tmin,
                       Hit& best, Count& counter) {
-    if constexpr (!tests_packs<Kernel>) {
-        return closest_in<Kernel>(ray, PackedTriangles{packs, count}, tmin, best, counter);
-    } else {
-        for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
-        bool found = false;
-        for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p) {
-            // All lanes are tested against the best.t of the pack's start;
-            // taking them in turn through is_closer then gives what the
-            // scalar loop gives (is_closer is a total order on (t, prim)).
-            const PackHits h = intersect(ray, *p, tmin, best.t);
-            for (unsigned m = h.mask; m != 0; m &= m - 1) {
-                const int lane = std::countr_zero(m);
-                if (!is_closer(h.t[lane], std::int32_t(p->prim[lane]), best)) continue;
-                best = {h.t[lane], std::int32_t(p->prim[lane]), h.u[lane], h.v[lane]};
-                found = true;
-            }
+    for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
+    bool found = false;
+    for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p) {
+        // All lanes are tested against the best.t of the pack's start;
+        // taking them in turn through is_closer then gives what the
+        // scalar loop gives (is_closer is a total order on (t, prim)).
+        const PackHits h = intersect(ray, *p, tmin, best.t);
+        for (unsigned m = h.mask; m != 0; m &= m - 1) {
+            const int lane = std::countr_zero(m);
+            if (!is_closer(h.t[lane], std::int32_t(p->prim[lane]), best)) continue;
+            best = {h.t[lane], std::int32_t(p->prim[lane]), h.u[lane], h.v[lane]};
+            found = true;
         }
-        return found;
     }
+    return found;
 }
 
 /// Whether any of the `count` triangles packed from `packs` is hit in [tmin, tmax].
 template <class Kernel, class Count>
 bool any_in_packs(const typename Kernel::RayData& ray, const TrianglePack* packs, std::uint32_t count, float tmin,
                   float tmax, Count& counter) {
-    if constexpr (!tests_packs<Kernel>) {
-        return any_in<Kernel>(ray, PackedTriangles{packs, count}, tmin, tmax, counter);
-    } else {
-        for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
-        for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p)
-            if (intersect(ray, *p, tmin, tmax).mask != 0) return true;
-        return false;
-    }
+    for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
+    for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p)
+        if (intersect(ray, *p, tmin, tmax).mask != 0) return true;
+    return false;
 }
 
 /// The packs of every leaf of a tree, leaf after leaf.

@@ -2,10 +2,10 @@
 // Four triangles of a leaf (BVH or kd-tree) stored coordinate by coordinate,
 // the layout of Embree's Triangle4 leaves, so that a kernel tests a ray
 // against all four at once: one pass of SIMD arithmetic and one branch per
-// pack instead of a chain of branches per triangle. The float kernels each
-// have such a test (moller_trumbore_pack.h, watertight_pack.h), whose lanes
-// are bit-identical to the scalar kernel: x86 SIMD arithmetic rounds as the
-// scalar one does, and the build forbids FMA contraction.
+// pack instead of a chain of branches per triangle. Every kernel has such a
+// test, in float or double (moller_trumbore_pack.h, watertight_pack.h), whose
+// lanes are bit-identical to the scalar kernel: x86 SIMD arithmetic rounds as
+// the scalar one does, and the build forbids FMA contraction.
 #include <cstdint>
 #include <limits>
 

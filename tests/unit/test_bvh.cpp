@@ -576,9 +576,15 @@ TEST(BvhParallelBuild, TheRunsThreadsChangeNoAnswerAndNoStatistic) {
 
 TEST(BvhSah, SahBuildersBeatTheMedianOnClusteredAndSoupMeshes) {
     for (const Mesh& mesh : {clustered(37, 50, 4), generate("soup", 3000, 2, {})}) {
-        // kernel=mt64: its leaves are priced per triangle, the cost stats() reports.
+        // The cost the builders minimise: a leaf priced per pack of four
+        // (stats() prices it per triangle).
         const auto cost = [&](const std::string& split) {
-            return make_accelerator("bvh:kernel=mt64,split=" + split, mesh)->stats().sah_cost;
+            const BuiltTree tree = built_tree(mesh, "bvh:split=" + split);
+            const double root_area = tree.nodes[0].bounds.half_area();
+            double sum = 0;
+            for (const BvhNode& n : tree.nodes)
+                sum += n.bounds.half_area() / root_area * (n.is_leaf() ? std::ceil(n.count / 4.0) : 1.0);
+            return sum;
         };
         const double median = cost("median"), binned = cost("sah-binned"), sweep = cost("sah-sweep");
         EXPECT_GT(median, 0);
@@ -602,17 +608,14 @@ std::uint32_t smallest_inner_node(const BuiltTree& tree) {
 }
 
 TEST(BvhSah, LeavesTestedAPackAtATimeArePricedPerPack) {
-    // mt and wt test a leaf four triangles at once, so the SAH prices a leaf
-    // of up to four as one test: such a node costs less as a leaf than any
-    // split (which costs a traversal step more) and is never split. mt64
-    // tests one by one: the SAH splits some of them.
+    // Every kernel tests a leaf four triangles at once, so the SAH prices a
+    // leaf of up to four as one test: such a node costs less as a leaf than
+    // any split (which costs a traversal step more) and is never split.
     const Mesh mesh = generate("sphere", 3000, 3, {{"bumps", "0.05"}});
-    for (const std::string split : {"sah-binned", "sah-sweep"}) {
-        for (const char* packed : {"mt", "wt"})
-            EXPECT_GT(smallest_inner_node(built_tree(mesh, std::string("bvh:split=") + split + ",kernel=" + packed)), 4u)
-                << split << " " << packed;
-        EXPECT_LE(smallest_inner_node(built_tree(mesh, "bvh:kernel=mt64,split=" + split)), 4u) << split;
-    }
+    for (const std::string split : {"sah-binned", "sah-sweep"})
+        for (const KernelInfo& k : kernel_table)
+            EXPECT_GT(smallest_inner_node(built_tree(mesh, "bvh:split=" + split + ",kernel=" + k.name)), 4u)
+                << split << " " << k.name;
 }
 
 TEST(BvhSah, CostOfTwoLeavesInClosedForm) {
@@ -669,11 +672,11 @@ std::vector<TrianglePack> packed(std::span<const Triangle> tris) {
 /// The kernels with a pack test (leaves/leaf_triangles.h).
 template <class Kernel>
 class TrianglePackLanes : public ::testing::Test {};
-using PackedKernels = ::testing::Types<MollerTrumboreFloat, Watertight>;
+using PackedKernels = ::testing::Types<MollerTrumboreFloat, Watertight, MollerTrumboreDouble, WatertightDouble>;
 TYPED_TEST_SUITE(TrianglePackLanes, PackedKernels);
 
 TYPED_TEST(TrianglePackLanes, MatchTheScalarKernelBitForBit) {
-    static_assert(tests_packs<TypeParam>);
+    static_assert(has_pack_test<TypeParam>);
     // Rays aimed at a triangle's vertices, edge points and interior (where
     // rounding decides), at near-parallel and exactly parallel angles, with
     // tmin/tmax windows ending at the hit; triangles of all scales, slivers,

@@ -284,7 +284,7 @@ TEST(KdTree, SahRootSplitIsTheCheapestCandidatePlane) {
             SCOPED_TRACE(m.name + costs);
             expect_the_root_split_is_the_cheapest(m.mesh, std::string("kdtree:split=sah") + costs, bounds);
             const KdBuildParams params = kdtree_build_params(parse_spec(std::string("kdtree:split=sah") + costs));
-            EXPECT_EQ(params.block, std::string(costs) == ",kernel=mt64" ? 1u : 4u);  // mt tests four at once
+            EXPECT_EQ(params.block, 4u);  // every kernel tests four at once
         }
     }
 }

@@ -167,8 +167,7 @@ TEST(KernelTable, NamesWatertightnessAndLeafBlocks) {
     EXPECT_TRUE(is_watertight(KernelKind::wt));
     EXPECT_FALSE(is_watertight(KernelKind::mt64));
     EXPECT_TRUE(is_watertight(KernelKind::wt64));
-    for (KernelKind k : {KernelKind::mt, KernelKind::wt}) EXPECT_EQ(leaf_block(k), 4u);  // the SIMD pack
-    for (KernelKind k : {KernelKind::mt64, KernelKind::wt64}) EXPECT_EQ(leaf_block(k), 1u);
+    for (const KernelInfo& k : kernel_table) EXPECT_EQ(leaf_block(k.kind), 4u) << k.name;  // the SIMD pack
     for (std::size_t i = 0; i < kernel_table.size(); ++i)
         for (std::size_t j = 0; j < i; ++j) EXPECT_STRNE(kernel_table[i].name, kernel_table[j].name);
 }
