@@ -23,11 +23,14 @@
 // every plane the exact sweep tries, and picks the same one (the hybrid of
 // Popov et al. 2006, "Experiences with streaming construction of SAH
 // kd-trees", which bins only the large nodes).
+//
+// The recursion and its parallel build: top_down.h.
 #include <algorithm>
 #include <array>
 
 #include "accels/kdtree/builder.h"
 #include "accels/kdtree/sah.h"
+#include "accels/kdtree/top_down.h"
 
 namespace raybench {
 namespace {
@@ -115,37 +118,52 @@ private:
     float last_slice_ = 0;
 };
 
-class BinnedSahBuilder {
+class BinnedSahSplitter {
 public:
-    BinnedSahBuilder(const Mesh& mesh, const KdBuildParams& params) : mesh_(mesh), params_(params) {
-        const std::vector<std::uint32_t> prims = mesh.hittable_triangles();
-        root_ = hittable_bounds(mesh, prims);
-        max_depth_ = max_depth_for(params, prims.size());
-        // Per depth, the children's references of the split on the current
-        // path: reused from node to node, so the build allocates only while
-        // they grow.
-        levels_.resize(std::size_t(max_depth_) + 1);
-        std::vector<Ref>& root = levels_[0].below;
-        root.reserve(prims.size());
-        for (std::uint32_t p : prims) root.push_back({mesh.triangle(p).bounds(), p});
-        build(root, root_, 0);
+    using Cell = std::vector<Ref>;
+    struct Scratch {
+        std::array<AxisBins, 3> bins;    ///< of find_plane
+        std::vector<float> lo, hi;       ///< of offer_every_bound: one axis' bounds
+        std::vector<std::uint32_t> leaf;
+    };
+
+    BinnedSahSplitter(const Mesh& mesh, const KdBuildParams& params) : mesh_(mesh), params_(params), cost_(params) {}
+
+    Scratch scratch() const { return {}; }
+    std::size_t size(const Cell& refs) const { return refs.size(); }
+
+    bool split(const Cell& refs, const AABB& cell, KdChildren<Cell>& c, Scratch& s) const {
+        if (!(cell.half_area() > 0)) return false;
+        const Plane plane = find_plane(refs, cell, s);
+        if (!(plane.cost < cost_.leaf(refs.size()))) return false;
+        AABB left_cell = cell, right_cell = cell;
+        left_cell.hi[plane.axis] = right_cell.lo[plane.axis] = plane.pos;
+        c.axis = plane.axis;
+        c.pos = plane.pos;
+        partition(refs, plane, left_cell, right_cell, c.below, c.above);
+        return true;
     }
 
-    KdTreeData finish() && { return std::move(writer_).finish(root_); }
+    void leaf(const Cell& refs, Scratch& s, KdTreeWriter& out) const {
+        s.leaf.clear();
+        for (const Ref& r : refs) s.leaf.push_back(r.prim);
+        std::sort(s.leaf.begin(), s.leaf.end());
+        out.leaf(s.leaf);
+    }
 
 private:
-    Plane find_plane(std::span<const Ref> refs, const AABB& cell) {
+    Plane find_plane(std::span<const Ref> refs, const AABB& cell, Scratch& s) const {
         Plane best;
         const SahCost::CellPrices prices = cost_.prices(cell);
         if (refs.size() <= params_.sweep_below) {
-            for (int a = 0; a < 3; ++a) offer_every_bound(refs, prices, a, best);
+            for (int a = 0; a < 3; ++a) offer_every_bound(refs, prices, a, s, best);
             return best;
         }
         const std::uint32_t bins = std::uint32_t(std::clamp<std::size_t>(refs.size(), 4, params_.bins));
-        for (int a = 0; a < 3; ++a) bins_[a].uniform(cell.lo[a], cell.hi[a], bins);
+        for (int a = 0; a < 3; ++a) s.bins[a].uniform(cell.lo[a], cell.hi[a], bins);
         for (const Ref& r : refs)
-            for (int a = 0; a < 3; ++a) bins_[a].add(r.bounds.lo[a], r.bounds.hi[a]);
-        for (int a = 0; a < 3; ++a) bins_[a].offer_planes(prices, a, refs.size(), best);
+            for (int a = 0; a < 3; ++a) s.bins[a].add(r.bounds.lo[a], r.bounds.hi[a]);
+        for (int a = 0; a < 3; ++a) s.bins[a].offer_planes(prices, a, refs.size(), best);
         return best;
     }
 
@@ -154,44 +172,32 @@ private:
     /// arrays that the compiler vectorises, cheaper for a small cell than
     /// sorting. The order of the offers does not matter: the lowest (cost,
     /// position) wins whatever the order.
-    void offer_every_bound(std::span<const Ref> refs, const SahCost::CellPrices& prices, int axis, Plane& best) {
-        lo_.clear();
-        hi_.clear();
+    static void offer_every_bound(std::span<const Ref> refs, const SahCost::CellPrices& prices, int axis, Scratch& s,
+                                  Plane& best) {
+        s.lo.clear();
+        s.hi.clear();
         for (const Ref& r : refs) {
-            lo_.push_back(r.bounds.lo[axis]);
-            hi_.push_back(r.bounds.hi[axis]);
+            s.lo.push_back(r.bounds.lo[axis]);
+            s.hi.push_back(r.bounds.hi[axis]);
         }
         const std::size_t n = refs.size();
-        for (const std::vector<float>* bounds : {&lo_, &hi_})
+        const float* lo = s.lo.data();
+        const float* hi = s.hi.data();
+        for (const std::vector<float>* bounds : {&s.lo, &s.hi})
             for (const float pos : *bounds) {
                 std::size_t n_left = 0, n_right = 0, planar = 0;
                 for (std::size_t i = 0; i < n; ++i) {
-                    n_left += lo_[i] < pos;
-                    n_right += hi_[i] > pos;
-                    planar += (lo_[i] == pos) & (hi_[i] == pos);
+                    n_left += lo[i] < pos;
+                    n_right += hi[i] > pos;
+                    planar += (lo[i] == pos) & (hi[i] == pos);
                 }
                 prices.offer(axis, pos + 0.0f, n_left, n_right, planar, best);  // -0 + 0 = +0, as the sweep's events
             }
     }
 
-    void build(std::span<const Ref> refs, const AABB& cell, int depth) {
-        const Plane plane = depth < max_depth_ && cell.half_area() > 0 ? find_plane(refs, cell) : Plane{};
-        if (!(plane.cost < cost_.leaf(refs.size()))) return make_leaf(refs);
-
-        AABB left_cell = cell, right_cell = cell;
-        left_cell.hi[plane.axis] = right_cell.lo[plane.axis] = plane.pos;
-        Children& children = levels_[std::size_t(depth) + 1];
-        split(refs, plane, left_cell, right_cell, children.below, children.above);
-
-        const std::uint32_t node = writer_.inner(plane.axis, plane.pos);
-        build(children.below, left_cell, depth + 1);
-        writer_.start_above(node);
-        build(children.above, right_cell, depth + 1);
-    }
-
     /// The exact builder's classification (its Algorithm 5), on the bounds.
-    void split(std::span<const Ref> refs, const Plane& plane, const AABB& left_cell, const AABB& right_cell,
-               std::vector<Ref>& left, std::vector<Ref>& right) const {
+    void partition(std::span<const Ref> refs, const Plane& plane, const AABB& left_cell, const AABB& right_cell,
+                   std::vector<Ref>& left, std::vector<Ref>& right) const {
         left.clear();
         right.clear();
         const int a = plane.axis;
@@ -210,33 +216,20 @@ private:
         }
     }
 
-    void make_leaf(std::span<const Ref> refs) {
-        leaf_.clear();
-        for (const Ref& r : refs) leaf_.push_back(r.prim);
-        std::sort(leaf_.begin(), leaf_.end());
-        writer_.leaf(leaf_);
-    }
-
-    struct Children {
-        std::vector<Ref> below, above;
-    };
-
     const Mesh& mesh_;
     const KdBuildParams& params_;
-    const SahCost cost_{params_};
-    std::array<AxisBins, 3> bins_;  ///< scratch of find_plane
-    std::vector<float> lo_, hi_;    ///< scratch of offer_every_bound: one axis' bounds
-    std::vector<Children> levels_;  ///< by depth; levels_[0].below holds the root's references
-    std::vector<std::uint32_t> leaf_;
-    AABB root_;
-    int max_depth_ = 0;
-    KdTreeWriter writer_;
+    const SahCost cost_;
 };
 
 }  // namespace
 
 KdTreeData build_binned_sah(const Mesh& mesh, const KdBuildParams& params) {
-    return BinnedSahBuilder(mesh, params).finish();
+    const std::vector<std::uint32_t> prims = mesh.hittable_triangles();
+    std::vector<Ref> root;
+    root.reserve(prims.size());
+    for (std::uint32_t p : prims) root.push_back({mesh.triangle(p).bounds(), p});
+    const BinnedSahSplitter splitter(mesh, params);
+    return build_kd_top_down(splitter, params, std::move(root), hittable_bounds(mesh, prims));
 }
 
 }  // namespace raybench

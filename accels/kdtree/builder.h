@@ -48,6 +48,26 @@ public:
         prims_.insert(prims_.end(), prims.begin(), prims.end());
     }
 
+    /// Writes the subtree another writer wrote (from its first call on, a
+    /// root), as the calls that made it would have written it here.
+    void append(KdTreeWriter&& piece) {
+        const HugeVector<KdNode>& nodes = piece.nodes_;
+        if (nodes.size() == 1 && nodes[0].is_leaf() && nodes[0].count() == 0) return leaf({});  // maybe a mark
+        const std::uint32_t node_base = checked(nodes_.size() + nodes.size(), "nodes") - std::uint32_t(nodes.size());
+        const std::uint32_t prim_base =
+            checked(prims_.size() + piece.prims_.size(), "triangle references") - std::uint32_t(piece.prims_.size());
+        for (KdNode n : nodes) {
+            if (n.is_leaf())
+                n = KdNode::leaf(n.offset() + prim_base, n.count());
+            else if (n.above_child() != KdNode::none)  // the piece's root is no child: none stays none
+                n.set_above_child(n.above_child() + node_base);
+            nodes_.push_back(n);
+        }
+        prims_.insert(prims_.end(), piece.prims_.begin(), piece.prims_.end());
+        parent_ = no_parent;
+        piece = {};
+    }
+
     KdTreeData finish(const AABB& bounds) && {
         KdTreeData data;
         data.nodes = std::move(nodes_);

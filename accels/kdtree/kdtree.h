@@ -81,6 +81,10 @@ struct KdBuildParams {
     /// Leaves are priced in blocks of this many triangles, rounded up (the
     /// leaf_block of the kernel: a pack of four tested at once costs one test).
     std::uint32_t block = 1;
+    /// Not a `kdtree:` parameter: the subtrees of a cell of at least this
+    /// many triangle references are built as two tasks (kdtree/top_down.h);
+    /// it shapes no tree, only the parallelism (tests lower it).
+    std::size_t task_size = 4096;
 };
 
 std::vector<ParamInfo> kdtree_params();

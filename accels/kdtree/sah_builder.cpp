@@ -10,7 +10,10 @@
 // new events, clipped to the child cell, sorted and merged in. So a level of
 // the tree costs O(N) and the build O(N log N).
 //
-// The cost of a split, the leaf criterion and perfect splits: sah.h.
+// The cost of a split, the leaf criterion and perfect splits: sah.h; the
+// recursion and its parallel build: top_down.h.
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -20,6 +23,7 @@
 
 #include "accels/kdtree/builder.h"
 #include "accels/kdtree/sah.h"
+#include "accels/kdtree/top_down.h"
 
 namespace raybench {
 namespace {
@@ -84,29 +88,63 @@ void merge_into(std::vector<Event>& sorted, const std::vector<Event>& added) {
     for (std::size_t w = i + j; j > 0;) sorted[--w] = i > 0 && added[j - 1] < sorted[i - 1] ? sorted[--i] : added[--j];
 }
 
-class SahBuilder {
+/// A cell: its events, and the number of triangles they name.
+struct EventCell {
+    AxisEvents events;
+    std::size_t n = 0;
+};
+
+class SahSplitter {
 public:
-    SahBuilder(const Mesh& mesh, const KdBuildParams& params) : params_(params) {
+    using Cell = EventCell;
+    struct Scratch {
+        std::vector<Side> side;            ///< by mesh index, valid during one split
+        AxisEvents left_cut, right_cut;    ///< the cut triangles' new events
+        std::vector<std::uint32_t> leaf;
+    };
+
+    SahSplitter(const Mesh& mesh, std::span<const std::uint32_t> prims, const KdBuildParams& params)
+        : cost_(params), tris_(mesh.size()) {
         if (mesh.size() > std::size_t(KdNode::max_index) + 1)
             throw std::length_error("kd-tree: the SAH build packs triangle indices in 30 bits, the mesh has " +
                                     std::to_string(mesh.size()) + " triangles");
-        const std::vector<std::uint32_t> prims = mesh.hittable_triangles();
-        tris_.resize(mesh.size());
-        side_.resize(mesh.size());
         for (std::uint32_t p : prims) tris_[p] = mesh.triangle(p);
-        root_ = hittable_bounds(mesh, prims);
-        max_depth_ = max_depth_for(params, prims.size());
-        // Per depth, the children's lists of the split on the current path:
-        // reused from node to node, so the build allocates only while they grow.
-        levels_.resize(std::size_t(max_depth_) + 1);
-        AxisEvents& root = levels_[0].below;
-        for (std::vector<Event>& e : root) e.reserve(2 * prims.size());
-        for (std::uint32_t p : prims) add_events(p, tris_[p].bounds(), root);
-        for (std::vector<Event>& e : root) std::sort(e.begin(), e.end());
-        build(root, root_, prims.size(), 0);
     }
 
-    KdTreeData finish() && { return std::move(writer_).finish(root_); }
+    /// The root's events, sorted once (in parallel: the order is total, so
+    /// any sort gives the same lists).
+    Cell root(std::span<const std::uint32_t> prims) const {
+        Cell root;
+        for (std::vector<Event>& e : root.events) e.reserve(2 * prims.size());
+        for (std::uint32_t p : prims) add_events(p, tris_[p].bounds(), root.events);
+        for (std::vector<Event>& e : root.events) tbb::parallel_sort(e.begin(), e.end());
+        root.n = prims.size();
+        return root;
+    }
+
+    Scratch scratch() const { return {std::vector<Side>(tris_.size()), {}, {}, {}}; }
+    std::size_t size(const Cell& cell) const { return cell.n; }
+
+    bool split(const Cell& cell, const AABB& box, KdChildren<Cell>& c, Scratch& s) const {
+        if (!(box.half_area() > 0)) return false;
+        const Plane plane = find_plane(cell.events, box, cell.n);
+        if (!(plane.cost < cost_.leaf(cell.n))) return false;
+        classify(cell.events[plane.axis], plane, s.side);
+        AABB left_cell = box, right_cell = box;
+        left_cell.hi[plane.axis] = right_cell.lo[plane.axis] = plane.pos;
+        c.axis = plane.axis;
+        c.pos = plane.pos;
+        split_events(cell.events, left_cell, right_cell, c.below, c.above, s);
+        return true;
+    }
+
+    void leaf(const Cell& cell, Scratch& s, KdTreeWriter& out) const {
+        s.leaf.clear();
+        for (const Event e : cell.events[0])
+            if (e.names_triangle()) s.leaf.push_back(e.prim());
+        std::sort(s.leaf.begin(), s.leaf.end());
+        out.leaf(s.leaf);
+    }
 
 private:
     /// The sweep of section 5.1 (their Algorithm 4), axis by axis. Of equal
@@ -137,105 +175,71 @@ private:
     /// Their Algorithm 5, on the split axis' events: a triangle is on one
     /// side only when its part in the cell ends at or before the plane, or
     /// starts at or after it.
-    void classify(const std::vector<Event>& events, const Plane& plane) {
-        for (const Event e : events) side_[e.prim()] = Side::both;
+    static void classify(const std::vector<Event>& events, const Plane& plane, std::vector<Side>& side) {
+        for (const Event e : events) side[e.prim()] = Side::both;
         for (const Event e : events) {
             const float pos = e.pos();
             if (e.type() == EventType::end && pos <= plane.pos)
-                side_[e.prim()] = Side::left;
+                side[e.prim()] = Side::left;
             else if (e.type() == EventType::start && pos >= plane.pos)
-                side_[e.prim()] = Side::right;
+                side[e.prim()] = Side::right;
             else if (e.type() == EventType::planar)
-                side_[e.prim()] = pos < plane.pos || (pos == plane.pos && plane.planar_side == Side::left)
-                                      ? Side::left
-                                      : Side::right;
+                side[e.prim()] = pos < plane.pos || (pos == plane.pos && plane.planar_side == Side::left)
+                                     ? Side::left
+                                     : Side::right;
         }
     }
 
     /// Section 5.3: the one-sided triangles keep their events in order; the
     /// cut ones are clipped to each child, their events sorted and merged in.
-    /// Returns the children's triangle counts.
-    std::pair<std::size_t, std::size_t> split(const AxisEvents& events, const AABB& left_cell,
-                                              const AABB& right_cell, AxisEvents& left, AxisEvents& right) {
-        std::size_t n_left = 0, n_right = 0;
+    void split_events(const AxisEvents& events, const AABB& left_cell, const AABB& right_cell, Cell& left,
+                      Cell& right, Scratch& s) const {
+        left.n = right.n = 0;
         for (int a = 0; a < 3; ++a) {
-            left[a].clear();
-            right[a].clear();
-            left_cut_[a].clear();
-            right_cut_[a].clear();
+            left.events[a].clear();
+            right.events[a].clear();
+            s.left_cut[a].clear();
+            s.right_cut[a].clear();
             for (const Event e : events[a]) {
-                const Side s = side_[e.prim()];
-                if (s == Side::left) left[a].push_back(e);
-                if (s == Side::right) right[a].push_back(e);
+                const Side side = s.side[e.prim()];
+                if (side == Side::left) left.events[a].push_back(e);
+                if (side == Side::right) right.events[a].push_back(e);
             }
         }
         for (const Event e : events[0]) {
             if (!e.names_triangle()) continue;
-            const Side s = side_[e.prim()];
-            n_left += s == Side::left;
-            n_right += s == Side::right;
-            if (s != Side::both) continue;
+            const Side side = s.side[e.prim()];
+            left.n += side == Side::left;
+            right.n += side == Side::right;
+            if (side != Side::both) continue;
             const Triangle& tri = tris_[e.prim()];
             if (const AABB b = clipped_bounds(tri, left_cell); !b.is_empty()) {
-                add_events(e.prim(), b, left_cut_);
-                ++n_left;
+                add_events(e.prim(), b, s.left_cut);
+                ++left.n;
             }
             if (const AABB b = clipped_bounds(tri, right_cell); !b.is_empty()) {
-                add_events(e.prim(), b, right_cut_);
-                ++n_right;
+                add_events(e.prim(), b, s.right_cut);
+                ++right.n;
             }
         }
         for (int a = 0; a < 3; ++a) {
-            std::sort(left_cut_[a].begin(), left_cut_[a].end());
-            std::sort(right_cut_[a].begin(), right_cut_[a].end());
-            merge_into(left[a], left_cut_[a]);
-            merge_into(right[a], right_cut_[a]);
+            std::sort(s.left_cut[a].begin(), s.left_cut[a].end());
+            std::sort(s.right_cut[a].begin(), s.right_cut[a].end());
+            merge_into(left.events[a], s.left_cut[a]);
+            merge_into(right.events[a], s.right_cut[a]);
         }
-        return {n_left, n_right};
     }
 
-    void build(const AxisEvents& events, const AABB& cell, std::size_t n, int depth) {
-        const Plane plane = depth < max_depth_ && cell.half_area() > 0 ? find_plane(events, cell, n) : Plane{};
-        if (!(plane.cost < cost_.leaf(n))) return make_leaf(events[0]);
-
-        classify(events[plane.axis], plane);
-        AABB left_cell = cell, right_cell = cell;
-        left_cell.hi[plane.axis] = right_cell.lo[plane.axis] = plane.pos;
-        Children& children = levels_[std::size_t(depth) + 1];
-        const auto [n_left, n_right] = split(events, left_cell, right_cell, children.below, children.above);
-
-        const std::uint32_t node = writer_.inner(plane.axis, plane.pos);
-        build(children.below, left_cell, n_left, depth + 1);
-        writer_.start_above(node);
-        build(children.above, right_cell, n_right, depth + 1);
-    }
-
-    void make_leaf(const std::vector<Event>& events) {
-        leaf_.clear();
-        for (const Event e : events)
-            if (e.names_triangle()) leaf_.push_back(e.prim());
-        std::sort(leaf_.begin(), leaf_.end());
-        writer_.leaf(leaf_);
-    }
-
-    struct Children {
-        AxisEvents below, above;
-    };
-
-    const KdBuildParams& params_;
-    const SahCost cost_{params_};
+    const SahCost cost_;
     std::vector<Triangle> tris_;  ///< by mesh index
-    std::vector<Side> side_;      ///< by mesh index, valid during one split
-    std::vector<Children> levels_;  ///< by depth; levels_[0].below holds the root's events
-    AxisEvents left_cut_, right_cut_;  ///< scratch: the cut triangles' new events
-    std::vector<std::uint32_t> leaf_;
-    AABB root_;
-    int max_depth_ = 0;
-    KdTreeWriter writer_;
 };
 
 }  // namespace
 
-KdTreeData build_sah(const Mesh& mesh, const KdBuildParams& params) { return SahBuilder(mesh, params).finish(); }
+KdTreeData build_sah(const Mesh& mesh, const KdBuildParams& params) {
+    const std::vector<std::uint32_t> prims = mesh.hittable_triangles();
+    const SahSplitter splitter(mesh, prims, params);
+    return build_kd_top_down(splitter, params, splitter.root(prims), hittable_bounds(mesh, prims));
+}
 
 }  // namespace raybench

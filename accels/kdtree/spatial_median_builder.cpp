@@ -13,89 +13,86 @@
 // and above when it reaches it from above (hi >= s): one touching or lying
 // in the plane goes to both sides, so a ray through any point of the plane
 // finds it whichever cell the traversal assigns that point to.
+//
+// The recursion and its parallel build: top_down.h.
 #include <algorithm>
 
 #include "accels/kdtree/builder.h"
 #include "accels/kdtree/median_of_medians.h"
+#include "accels/kdtree/top_down.h"
 
 namespace raybench {
 namespace {
 
-class SpatialMedianBuilder {
+class SpatialMedianSplitter {
 public:
-    SpatialMedianBuilder(const Mesh& mesh, const KdBuildParams& params) : params_(params) {
-        const std::vector<std::uint32_t> prims = mesh.hittable_triangles();
-        bounds_.resize(mesh.size());
-        for (std::uint32_t p : prims) bounds_[p] = mesh.triangle(p).bounds();
-        root_ = hittable_bounds(mesh, prims);
-        max_depth_ = max_depth_for(params, prims.size());
-        build(prims, root_, 0);
-    }
-
-    KdTreeData finish() && { return std::move(writer_).finish(root_); }
-
-private:
+    using Cell = std::vector<std::uint32_t>;  ///< mesh indices
     struct Key {
         float centre;
         std::uint32_t prim;
         bool operator<(const Key& b) const { return centre < b.centre || (centre == b.centre && prim < b.prim); }
     };
+    using Scratch = std::vector<Key>;  ///< for the median
 
-    void build(std::vector<std::uint32_t> prims, const AABB& cell, int depth) {
+    SpatialMedianSplitter(const Mesh& mesh, std::span<const std::uint32_t> prims, const KdBuildParams& params)
+        : params_(params), bounds_(mesh.size()) {
+        for (std::uint32_t p : prims) bounds_[p] = mesh.triangle(p).bounds();
+    }
+
+    Scratch scratch() const { return {}; }
+    std::size_t size(const Cell& prims) const { return prims.size(); }
+    void leaf(const Cell& prims, Scratch&, KdTreeWriter& out) const { out.leaf(prims); }
+
+    bool split(const Cell& prims, const AABB& cell, KdChildren<Cell>& c, Scratch& keys) const {
         const std::size_t n = prims.size();
-        if (n <= params_.leaf_size || depth >= max_depth_) return writer_.leaf(prims);
+        if (n <= params_.leaf_size) return false;
         const int axis = max_axis(cell.extent());
-        const float split = split_position(prims, cell, axis);
+        const float split = split_position(prims, cell, axis, keys);
         // A plane on the cell's face would leave one child the whole cell.
-        if (!(split > cell.lo[axis] && split < cell.hi[axis])) return writer_.leaf(prims);
+        if (!(split > cell.lo[axis] && split < cell.hi[axis])) return false;
 
-        std::vector<std::uint32_t> below, above;
+        c.axis = axis;
+        c.pos = split;
+        c.below.clear();
+        c.above.clear();
         for (std::uint32_t p : prims) {
-            if (bounds_[p].lo[axis] <= split) below.push_back(p);
-            if (bounds_[p].hi[axis] >= split) above.push_back(p);
+            if (bounds_[p].lo[axis] <= split) c.below.push_back(p);
+            if (bounds_[p].hi[axis] >= split) c.above.push_back(p);
         }
         // Once most triangles straddle the plane the cell is smaller than its
         // triangles: splitting on would only copy them (without this guard the
         // object median reaches the depth bound with ~100 copies of each).
-        if (2 * (below.size() + above.size()) > 3 * n) return writer_.leaf(prims);
-        prims = {};
-
-        AABB below_cell = cell, above_cell = cell;
-        below_cell.hi[axis] = above_cell.lo[axis] = split;
-        const std::uint32_t node = writer_.inner(axis, split);
-        build(std::move(below), below_cell, depth + 1);
-        writer_.start_above(node);
-        build(std::move(above), above_cell, depth + 1);
+        return 2 * (c.below.size() + c.above.size()) <= 3 * n;
     }
 
-    float split_position(const std::vector<std::uint32_t>& prims, const AABB& cell, int axis) {
+private:
+    float split_position(const Cell& prims, const AABB& cell, int axis, std::vector<Key>& keys) const {
         if (params_.split == KdSplit::spatial) return cell.center()[axis];
-        keys_.clear();
+        keys.clear();
         for (std::uint32_t p : prims) {
             const float lo = std::max(bounds_[p].lo[axis], cell.lo[axis]);
             const float hi = std::min(bounds_[p].hi[axis], cell.hi[axis]);
-            keys_.push_back({lo + (hi - lo) * 0.5f, p});
+            keys.push_back({lo + (hi - lo) * 0.5f, p});
         }
-        const auto nth = keys_.begin() + std::ptrdiff_t(keys_.size() / 2);
+        const auto nth = keys.begin() + std::ptrdiff_t(keys.size() / 2);
         if (params_.split == KdSplit::mom)
-            median_of_medians_select(keys_.begin(), nth, keys_.end(), std::less<>());
+            median_of_medians_select(keys.begin(), nth, keys.end(), std::less<>());
         else
-            std::nth_element(keys_.begin(), nth, keys_.end());
+            std::nth_element(keys.begin(), nth, keys.end());
         return nth->centre;
     }
 
     const KdBuildParams& params_;
     std::vector<AABB> bounds_;  ///< by mesh index
-    std::vector<Key> keys_;     ///< scratch for the median
-    AABB root_;
-    int max_depth_ = 0;
-    KdTreeWriter writer_;
 };
 
 }  // namespace
 
 KdTreeData build_spatial_median(const Mesh& mesh, const KdBuildParams& params) {
-    return SpatialMedianBuilder(mesh, params).finish();
+    std::vector<std::uint32_t> prims = mesh.hittable_triangles();
+    const AABB root = hittable_bounds(mesh, prims);
+    SpatialMedianSplitter splitter(mesh, prims, params);
+    return build_kd_top_down(splitter, params, std::move(prims), root);
 }
 
 }  // namespace raybench

@@ -1,11 +1,14 @@
 // kd-trees: every split and kernel against brute force, the median and
 // median-of-medians trees against each other, the binned SAH against the exact
-// sweep, the BFPRT selection against sorting, and the traversal's edge cases (zero direction components, origins
-// on split planes, flat scenes, short rays).
+// sweep, the parallel builds against the serial one, the BFPRT selection
+// against sorting, and the traversal's edge cases (zero direction components,
+// origins on split planes, flat scenes, short rays).
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "accels/kdtree/kdtree.h"
@@ -339,6 +342,38 @@ TEST(KdTree, BinnedTreeCostsLittleMoreThanTheExactOne) {
         const double exact = cost(m.mesh, "kdtree:split=sah");
         EXPECT_LE(cost(m.mesh, "kdtree:split=sah-binned,sweep=0"), 1.5 * exact);
         EXPECT_LE(cost(m.mesh, "kdtree:split=sah-binned,sweep=64"), 1.1 * exact);
+    }
+}
+
+// --- parallel builds ---------------------------------------------------------
+
+TEST(KdTree, EverySplitBuildsTheSerialTreeOnOneTwoAndFourThreads) {
+    // The task size lowered so that the top five or more levels of these
+    // meshes are split by tasks, and subtrees of every size (empty ones
+    // included) are laid out into one array; the serial build (no tasks at
+    // all) is the reference.
+    const std::vector<NamedMesh> meshes = {
+        {"bumpy sphere", generate("sphere", 2500, 21, {{"bumps", "0.05"}})},
+        {"soup", generate("soup", 1500, 22, {{"size", "0.1"}})},
+    };
+    for (const NamedMesh& m : meshes) {
+        for (const char* spec : {"kdtree:split=spatial", "kdtree:split=median", "kdtree:split=mom",
+                                 "kdtree:split=sah", "kdtree:split=sah-binned", "kdtree:split=sah-binned,sweep=64"}) {
+            SCOPED_TRACE(m.name + " " + spec);
+            KdBuildParams params = kdtree_build_params(parse_spec(spec));
+            params.task_size = std::numeric_limits<std::size_t>::max();
+            const KdTreeData serial = build_kdtree(m.mesh, params);
+            EXPECT_GT(serial.nodes.size(), 200u);
+            params.task_size = 32;
+            for (int threads : {1, 2, 4}) {
+                tbb::task_arena arena(threads);
+                KdTreeData tree;
+                arena.execute([&] { tree = build_kdtree(m.mesh, params); });
+                EXPECT_TRUE(tree.nodes == serial.nodes) << threads << " threads";
+                EXPECT_TRUE(tree.prims == serial.prims) << threads << " threads";
+                EXPECT_EQ(tree.stats.sah_cost, serial.stats.sah_cost) << threads << " threads";
+            }
+        }
     }
 }
 
