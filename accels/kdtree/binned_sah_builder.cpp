@@ -25,6 +25,10 @@
 // kd-trees", which bins only the large nodes).
 //
 // The recursion and its parallel build: top_down.h.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
 #include <array>
 
@@ -67,6 +71,15 @@ public:
         if (lo == hi && lo == edges_[first]) ++slices_[first].planar;
     }
 
+    /// Adds the counts of `b`, which has the same slices.
+    void merge(const AxisBins& b) {
+        for (std::size_t i = 0; i < slices_.size(); ++i) {
+            slices_[i].starts += b.slices_[i].starts;
+            slices_[i].ends += b.slices_[i].ends;
+            slices_[i].planar += b.slices_[i].planar;
+        }
+    }
+
     /// Offers the distinct edges as planes: below one the parts that start
     /// before it, above it those that end after it, and those lying in it.
     /// Between two edges with only empty slices between them the counts are
@@ -95,7 +108,9 @@ private:
     }
     /// Any slice: the two functions below walk from it to the right one.
     std::size_t guess(float x) const {
-        return std::size_t(std::min((x - lo_) * scale_, last_slice_));  // x >= lo_: never negative
+        // x >= lo_: never negative, so the int conversion (one instruction,
+        // where one to size_t takes a branch and two) is exact.
+        return std::size_t(int(std::min((x - lo_) * scale_, last_slice_)));
     }
     /// The k with edge k <= x < edge k+1.
     std::size_t slice_of_start(float x) const {
@@ -136,11 +151,9 @@ public:
         if (!(cell.half_area() > 0)) return false;
         const Plane plane = find_plane(refs, cell, s);
         if (!(plane.cost < cost_.leaf(refs.size()))) return false;
-        AABB left_cell = cell, right_cell = cell;
-        left_cell.hi[plane.axis] = right_cell.lo[plane.axis] = plane.pos;
         c.axis = plane.axis;
         c.pos = plane.pos;
-        partition(refs, plane, left_cell, right_cell, c.below, c.above);
+        partition(refs, plane, cell, c.below, c.above);
         return true;
     }
 
@@ -159,12 +172,38 @@ private:
             for (int a = 0; a < 3; ++a) offer_every_bound(refs, prices, a, s, best);
             return best;
         }
-        const std::uint32_t bins = std::uint32_t(std::clamp<std::size_t>(refs.size(), 4, params_.bins));
-        for (int a = 0; a < 3; ++a) s.bins[a].uniform(cell.lo[a], cell.hi[a], bins);
-        for (const Ref& r : refs)
-            for (int a = 0; a < 3; ++a) s.bins[a].add(r.bounds.lo[a], r.bounds.hi[a]);
-        for (int a = 0; a < 3; ++a) s.bins[a].offer_planes(prices, a, refs.size(), best);
+        // A task's cell is counted in parallel, into bins of its own: a
+        // Scratch holds nothing across a call into TBB (top_down.h).
+        const bool parallel = refs.size() >= params_.task_size;
+        std::array<AxisBins, 3> own;
+        std::array<AxisBins, 3>& bins = parallel ? own : s.bins;
+        const std::uint32_t slices = std::uint32_t(std::clamp<std::size_t>(refs.size(), 4, params_.bins));
+        for (int a = 0; a < 3; ++a) bins[a].uniform(cell.lo[a], cell.hi[a], slices);
+        if (!parallel) {
+            count(refs, bins);
+        } else {
+            // Chunks counted into copies of the empty bins, then summed.
+            bins = tbb::parallel_deterministic_reduce(
+                tbb::blocked_range<std::size_t>(0, refs.size(), chunk), bins,
+                [&](const tbb::blocked_range<std::size_t>& r, std::array<AxisBins, 3> part) {
+                    count(refs.subspan(r.begin(), r.size()), part);
+                    return part;
+                },
+                [](std::array<AxisBins, 3> x, const std::array<AxisBins, 3>& y) {
+                    for (int a = 0; a < 3; ++a) x[a].merge(y[a]);
+                    return x;
+                });
+        }
+        for (int a = 0; a < 3; ++a) bins[a].offer_planes(prices, a, refs.size(), best);
         return best;
+    }
+
+    static void count(std::span<const Ref> refs, std::array<AxisBins, 3>& bins) {
+        for (const Ref& r : refs) {  // the axes by name: Vec3's operator[] is a chain of selects
+            bins[0].add(r.bounds.lo.x, r.bounds.hi.x);
+            bins[1].add(r.bounds.lo.y, r.bounds.hi.y);
+            bins[2].add(r.bounds.lo.z, r.bounds.hi.z);
+        }
     }
 
     /// The exact sweep's candidates on one axis, each part's bounds, counted
@@ -196,10 +235,31 @@ private:
     }
 
     /// The exact builder's classification (its Algorithm 5), on the bounds.
-    void partition(std::span<const Ref> refs, const Plane& plane, const AABB& left_cell, const AABB& right_cell,
-                   std::vector<Ref>& left, std::vector<Ref>& right) const {
+    void partition(std::span<const Ref> refs, const Plane& plane, const AABB& cell, std::vector<Ref>& left,
+                   std::vector<Ref>& right) const {
         left.clear();
         right.clear();
+        if (refs.size() >= params_.task_size) {
+            // A task's cell: chunks partitioned in parallel (clipping is the
+            // cost), then joined in their order.
+            const std::size_t chunks = (refs.size() + chunk - 1) / chunk;
+            std::vector<std::array<std::vector<Ref>, 2>> parts(chunks);
+            tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t i) {
+                const std::size_t begin = i * chunk;
+                partition_serial(refs.subspan(begin, std::min(chunk, refs.size() - begin)), plane, cell, parts[i][0],
+                                 parts[i][1]);
+            });
+            for (const std::array<std::vector<Ref>, 2>& part : parts) {
+                left.insert(left.end(), part[0].begin(), part[0].end());
+                right.insert(right.end(), part[1].begin(), part[1].end());
+            }
+        } else {
+            partition_serial(refs, plane, cell, left, right);
+        }
+    }
+
+    void partition_serial(std::span<const Ref> refs, const Plane& plane, const AABB& cell, std::vector<Ref>& left,
+                          std::vector<Ref>& right) const {
         const int a = plane.axis;
         const float s = plane.pos;
         for (const Ref& r : refs) {
@@ -209,12 +269,15 @@ private:
             } else if (lo >= s) {
                 right.push_back(r);
             } else {
-                const Triangle tri = mesh_.triangle(r.prim);
-                if (const AABB b = clipped_bounds(tri, left_cell); !b.is_empty()) left.push_back({b, r.prim});
-                if (const AABB b = clipped_bounds(tri, right_cell); !b.is_empty()) right.push_back({b, r.prim});
+                const std::array<AABB, 2> parts = clipped_halves(mesh_.triangle(r.prim), cell, a, s);
+                if (!parts[0].is_empty()) left.push_back({parts[0], r.prim});
+                if (!parts[1].is_empty()) right.push_back({parts[1], r.prim});
             }
         }
     }
+
+    /// The references a parallel chunk counts or partitions.
+    static constexpr std::size_t chunk = 1024;
 
     const Mesh& mesh_;
     const KdBuildParams& params_;

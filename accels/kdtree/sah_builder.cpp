@@ -130,11 +130,9 @@ public:
         const Plane plane = find_plane(cell.events, box, cell.n);
         if (!(plane.cost < cost_.leaf(cell.n))) return false;
         classify(cell.events[plane.axis], plane, s.side);
-        AABB left_cell = box, right_cell = box;
-        left_cell.hi[plane.axis] = right_cell.lo[plane.axis] = plane.pos;
         c.axis = plane.axis;
         c.pos = plane.pos;
-        split_events(cell.events, left_cell, right_cell, c.below, c.above, s);
+        split_events(cell.events, box, plane.axis, plane.pos, c.below, c.above, s);
         return true;
     }
 
@@ -192,8 +190,8 @@ private:
 
     /// Section 5.3: the one-sided triangles keep their events in order; the
     /// cut ones are clipped to each child, their events sorted and merged in.
-    void split_events(const AxisEvents& events, const AABB& left_cell, const AABB& right_cell, Cell& left,
-                      Cell& right, Scratch& s) const {
+    void split_events(const AxisEvents& events, const AABB& cell, int axis, float pos, Cell& left, Cell& right,
+                      Scratch& s) const {
         left.n = right.n = 0;
         for (int a = 0; a < 3; ++a) {
             left.events[a].clear();
@@ -212,13 +210,13 @@ private:
             left.n += side == Side::left;
             right.n += side == Side::right;
             if (side != Side::both) continue;
-            const Triangle& tri = tris_[e.prim()];
-            if (const AABB b = clipped_bounds(tri, left_cell); !b.is_empty()) {
-                add_events(e.prim(), b, s.left_cut);
+            const std::array<AABB, 2> parts = clipped_halves(tris_[e.prim()], cell, axis, pos);
+            if (!parts[0].is_empty()) {
+                add_events(e.prim(), parts[0], s.left_cut);
                 ++left.n;
             }
-            if (const AABB b = clipped_bounds(tri, right_cell); !b.is_empty()) {
-                add_events(e.prim(), b, s.right_cut);
+            if (!parts[1].is_empty()) {
+                add_events(e.prim(), parts[1], s.right_cut);
                 ++right.n;
             }
         }
