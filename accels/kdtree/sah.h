@@ -208,7 +208,9 @@ public:
             }
             inv_area_ = 1 / (e.x * e.y + e.y * e.z + e.z * e.x);
         }
-        double blocks(std::size_t n) const { return double((n + block_round_) >> block_shift_); }  // SahCost::blocks
+        // SahCost::blocks, converted from a signed integer: from an unsigned
+        // 64-bit one x86 takes a branch and several instructions.
+        double blocks(std::size_t n) const { return double(std::int64_t((n + block_round_) >> block_shift_)); }
         double traversal_, intersection_, empty_factor_;
         std::size_t block_round_;
         int block_shift_;
