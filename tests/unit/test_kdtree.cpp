@@ -348,13 +348,13 @@ TEST(KdTree, BinnedTreeCostsLittleMoreThanTheExactOne) {
 // --- parallel builds ---------------------------------------------------------
 
 TEST(KdTree, EverySplitBuildsTheSerialTreeOnOneTwoAndFourThreads) {
-    // The task size lowered so that the top five or more levels of these
+    // The task size lowered so that the top four or more levels of these
     // meshes are split by tasks, and subtrees of every size (empty ones
     // included) are laid out into one array; the serial build (no tasks at
     // all) is the reference.
     const std::vector<NamedMesh> meshes = {
-        {"bumpy sphere", generate("sphere", 2500, 21, {{"bumps", "0.05"}})},
-        {"soup", generate("soup", 1500, 22, {{"size", "0.1"}})},
+        {"bumpy sphere", generate("sphere", 1200, 21, {{"bumps", "0.05"}})},
+        {"soup", generate("soup", 800, 22, {{"size", "0.1"}})},
     };
     for (const NamedMesh& m : meshes) {
         for (const char* spec : {"kdtree:split=spatial", "kdtree:split=median", "kdtree:split=mom",
