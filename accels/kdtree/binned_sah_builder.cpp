@@ -23,11 +23,18 @@
 // every plane the exact sweep tries, and picks the same one (the hybrid of
 // Popov et al. 2006, "Experiences with streaming construction of SAH
 // kd-trees", which bins only the large nodes).
+//
+// The recursion and its parallel build: top_down.h.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
 #include <array>
 
 #include "accels/kdtree/builder.h"
 #include "accels/kdtree/sah.h"
+#include "accels/kdtree/top_down.h"
 
 namespace raybench {
 namespace {
@@ -64,6 +71,15 @@ public:
         if (lo == hi && lo == edges_[first]) ++slices_[first].planar;
     }
 
+    /// Adds the counts of `b`, which has the same slices.
+    void merge(const AxisBins& b) {
+        for (std::size_t i = 0; i < slices_.size(); ++i) {
+            slices_[i].starts += b.slices_[i].starts;
+            slices_[i].ends += b.slices_[i].ends;
+            slices_[i].planar += b.slices_[i].planar;
+        }
+    }
+
     /// Offers the distinct edges as planes: below one the parts that start
     /// before it, above it those that end after it, and those lying in it.
     /// Between two edges with only empty slices between them the counts are
@@ -92,7 +108,9 @@ private:
     }
     /// Any slice: the two functions below walk from it to the right one.
     std::size_t guess(float x) const {
-        return std::size_t(std::min((x - lo_) * scale_, last_slice_));  // x >= lo_: never negative
+        // x >= lo_: never negative, so the int conversion (one instruction,
+        // where one to size_t takes a branch and two) is exact.
+        return std::size_t(int(std::min((x - lo_) * scale_, last_slice_)));
     }
     /// The k with edge k <= x < edge k+1.
     std::size_t slice_of_start(float x) const {
@@ -115,38 +133,77 @@ private:
     float last_slice_ = 0;
 };
 
-class BinnedSahBuilder {
+class BinnedSahSplitter {
 public:
-    BinnedSahBuilder(const Mesh& mesh, const KdBuildParams& params) : mesh_(mesh), params_(params) {
-        const std::vector<std::uint32_t> prims = mesh.hittable_triangles();
-        root_ = hittable_bounds(mesh, prims);
-        max_depth_ = max_depth_for(params, prims.size());
-        // Per depth, the children's references of the split on the current
-        // path: reused from node to node, so the build allocates only while
-        // they grow.
-        levels_.resize(std::size_t(max_depth_) + 1);
-        std::vector<Ref>& root = levels_[0].below;
-        root.reserve(prims.size());
-        for (std::uint32_t p : prims) root.push_back({mesh.triangle(p).bounds(), p});
-        build(root, root_, 0);
+    using Cell = std::vector<Ref>;
+    struct Scratch {
+        std::array<AxisBins, 3> bins;    ///< of find_plane
+        std::vector<float> lo, hi;       ///< of offer_every_bound: one axis' bounds
+        std::vector<std::uint32_t> leaf;
+    };
+
+    BinnedSahSplitter(const Mesh& mesh, const KdBuildParams& params) : mesh_(mesh), params_(params), cost_(params) {}
+
+    Scratch scratch() const { return {}; }
+    std::size_t size(const Cell& refs) const { return refs.size(); }
+
+    bool split(const Cell& refs, const AABB& cell, KdChildren<Cell>& c, Scratch& s) const {
+        if (!(cell.half_area() > 0)) return false;
+        const Plane plane = find_plane(refs, cell, s);
+        if (!(plane.cost < cost_.leaf(refs.size()))) return false;
+        c.axis = plane.axis;
+        c.pos = plane.pos;
+        partition(refs, plane, cell, c.below, c.above);
+        return true;
     }
 
-    KdTreeData finish() && { return std::move(writer_).finish(root_); }
+    void leaf(const Cell& refs, Scratch& s, KdTreeWriter& out) const {
+        s.leaf.clear();
+        for (const Ref& r : refs) s.leaf.push_back(r.prim);
+        std::sort(s.leaf.begin(), s.leaf.end());
+        out.leaf(s.leaf);
+    }
 
 private:
-    Plane find_plane(std::span<const Ref> refs, const AABB& cell) {
+    Plane find_plane(std::span<const Ref> refs, const AABB& cell, Scratch& s) const {
         Plane best;
         const SahCost::CellPrices prices = cost_.prices(cell);
         if (refs.size() <= params_.sweep_below) {
-            for (int a = 0; a < 3; ++a) offer_every_bound(refs, prices, a, best);
+            for (int a = 0; a < 3; ++a) offer_every_bound(refs, prices, a, s, best);
             return best;
         }
-        const std::uint32_t bins = std::uint32_t(std::clamp<std::size_t>(refs.size(), 4, params_.bins));
-        for (int a = 0; a < 3; ++a) bins_[a].uniform(cell.lo[a], cell.hi[a], bins);
-        for (const Ref& r : refs)
-            for (int a = 0; a < 3; ++a) bins_[a].add(r.bounds.lo[a], r.bounds.hi[a]);
-        for (int a = 0; a < 3; ++a) bins_[a].offer_planes(prices, a, refs.size(), best);
+        // A task's cell is counted in parallel, into bins of its own: a
+        // Scratch holds nothing across a call into TBB (top_down.h).
+        const bool parallel = refs.size() >= params_.task_size;
+        std::array<AxisBins, 3> own;
+        std::array<AxisBins, 3>& bins = parallel ? own : s.bins;
+        const std::uint32_t slices = std::uint32_t(std::clamp<std::size_t>(refs.size(), 4, params_.bins));
+        for (int a = 0; a < 3; ++a) bins[a].uniform(cell.lo[a], cell.hi[a], slices);
+        if (!parallel) {
+            count(refs, bins);
+        } else {
+            // Chunks counted into copies of the empty bins, then summed.
+            bins = tbb::parallel_deterministic_reduce(
+                tbb::blocked_range<std::size_t>(0, refs.size(), chunk), bins,
+                [&](const tbb::blocked_range<std::size_t>& r, std::array<AxisBins, 3> part) {
+                    count(refs.subspan(r.begin(), r.size()), part);
+                    return part;
+                },
+                [](std::array<AxisBins, 3> x, const std::array<AxisBins, 3>& y) {
+                    for (int a = 0; a < 3; ++a) x[a].merge(y[a]);
+                    return x;
+                });
+        }
+        for (int a = 0; a < 3; ++a) bins[a].offer_planes(prices, a, refs.size(), best);
         return best;
+    }
+
+    static void count(std::span<const Ref> refs, std::array<AxisBins, 3>& bins) {
+        for (const Ref& r : refs) {  // the axes by name: Vec3's operator[] is a chain of selects
+            bins[0].add(r.bounds.lo.x, r.bounds.hi.x);
+            bins[1].add(r.bounds.lo.y, r.bounds.hi.y);
+            bins[2].add(r.bounds.lo.z, r.bounds.hi.z);
+        }
     }
 
     /// The exact sweep's candidates on one axis, each part's bounds, counted
@@ -154,46 +211,55 @@ private:
     /// arrays that the compiler vectorises, cheaper for a small cell than
     /// sorting. The order of the offers does not matter: the lowest (cost,
     /// position) wins whatever the order.
-    void offer_every_bound(std::span<const Ref> refs, const SahCost::CellPrices& prices, int axis, Plane& best) {
-        lo_.clear();
-        hi_.clear();
+    static void offer_every_bound(std::span<const Ref> refs, const SahCost::CellPrices& prices, int axis, Scratch& s,
+                                  Plane& best) {
+        s.lo.clear();
+        s.hi.clear();
         for (const Ref& r : refs) {
-            lo_.push_back(r.bounds.lo[axis]);
-            hi_.push_back(r.bounds.hi[axis]);
+            s.lo.push_back(r.bounds.lo[axis]);
+            s.hi.push_back(r.bounds.hi[axis]);
         }
         const std::size_t n = refs.size();
-        for (const std::vector<float>* bounds : {&lo_, &hi_})
+        const float* lo = s.lo.data();
+        const float* hi = s.hi.data();
+        for (const std::vector<float>* bounds : {&s.lo, &s.hi})
             for (const float pos : *bounds) {
                 std::size_t n_left = 0, n_right = 0, planar = 0;
                 for (std::size_t i = 0; i < n; ++i) {
-                    n_left += lo_[i] < pos;
-                    n_right += hi_[i] > pos;
-                    planar += (lo_[i] == pos) & (hi_[i] == pos);
+                    n_left += lo[i] < pos;
+                    n_right += hi[i] > pos;
+                    planar += (lo[i] == pos) & (hi[i] == pos);
                 }
                 prices.offer(axis, pos + 0.0f, n_left, n_right, planar, best);  // -0 + 0 = +0, as the sweep's events
             }
     }
 
-    void build(std::span<const Ref> refs, const AABB& cell, int depth) {
-        const Plane plane = depth < max_depth_ && cell.half_area() > 0 ? find_plane(refs, cell) : Plane{};
-        if (!(plane.cost < cost_.leaf(refs.size()))) return make_leaf(refs);
-
-        AABB left_cell = cell, right_cell = cell;
-        left_cell.hi[plane.axis] = right_cell.lo[plane.axis] = plane.pos;
-        Children& children = levels_[std::size_t(depth) + 1];
-        split(refs, plane, left_cell, right_cell, children.below, children.above);
-
-        const std::uint32_t node = writer_.inner(plane.axis, plane.pos);
-        build(children.below, left_cell, depth + 1);
-        writer_.start_above(node);
-        build(children.above, right_cell, depth + 1);
-    }
-
     /// The exact builder's classification (its Algorithm 5), on the bounds.
-    void split(std::span<const Ref> refs, const Plane& plane, const AABB& left_cell, const AABB& right_cell,
-               std::vector<Ref>& left, std::vector<Ref>& right) const {
+    void partition(std::span<const Ref> refs, const Plane& plane, const AABB& cell, std::vector<Ref>& left,
+                   std::vector<Ref>& right) const {
         left.clear();
         right.clear();
+        if (refs.size() >= params_.task_size) {
+            // A task's cell: chunks partitioned in parallel (clipping is the
+            // cost), then joined in their order.
+            const std::size_t chunks = (refs.size() + chunk - 1) / chunk;
+            std::vector<std::array<std::vector<Ref>, 2>> parts(chunks);
+            tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t i) {
+                const std::size_t begin = i * chunk;
+                partition_serial(refs.subspan(begin, std::min(chunk, refs.size() - begin)), plane, cell, parts[i][0],
+                                 parts[i][1]);
+            });
+            for (const std::array<std::vector<Ref>, 2>& part : parts) {
+                left.insert(left.end(), part[0].begin(), part[0].end());
+                right.insert(right.end(), part[1].begin(), part[1].end());
+            }
+        } else {
+            partition_serial(refs, plane, cell, left, right);
+        }
+    }
+
+    void partition_serial(std::span<const Ref> refs, const Plane& plane, const AABB& cell, std::vector<Ref>& left,
+                          std::vector<Ref>& right) const {
         const int a = plane.axis;
         const float s = plane.pos;
         for (const Ref& r : refs) {
@@ -203,40 +269,30 @@ private:
             } else if (lo >= s) {
                 right.push_back(r);
             } else {
-                const Triangle tri = mesh_.triangle(r.prim);
-                if (const AABB b = clipped_bounds(tri, left_cell); !b.is_empty()) left.push_back({b, r.prim});
-                if (const AABB b = clipped_bounds(tri, right_cell); !b.is_empty()) right.push_back({b, r.prim});
+                const std::array<AABB, 2> parts = clipped_halves(mesh_.triangle(r.prim), cell, a, s);
+                if (!parts[0].is_empty()) left.push_back({parts[0], r.prim});
+                if (!parts[1].is_empty()) right.push_back({parts[1], r.prim});
             }
         }
     }
 
-    void make_leaf(std::span<const Ref> refs) {
-        leaf_.clear();
-        for (const Ref& r : refs) leaf_.push_back(r.prim);
-        std::sort(leaf_.begin(), leaf_.end());
-        writer_.leaf(leaf_);
-    }
-
-    struct Children {
-        std::vector<Ref> below, above;
-    };
+    /// The references a parallel chunk counts or partitions.
+    static constexpr std::size_t chunk = 1024;
 
     const Mesh& mesh_;
     const KdBuildParams& params_;
-    const SahCost cost_{params_};
-    std::array<AxisBins, 3> bins_;  ///< scratch of find_plane
-    std::vector<float> lo_, hi_;    ///< scratch of offer_every_bound: one axis' bounds
-    std::vector<Children> levels_;  ///< by depth; levels_[0].below holds the root's references
-    std::vector<std::uint32_t> leaf_;
-    AABB root_;
-    int max_depth_ = 0;
-    KdTreeWriter writer_;
+    const SahCost cost_;
 };
 
 }  // namespace
 
 KdTreeData build_binned_sah(const Mesh& mesh, const KdBuildParams& params) {
-    return BinnedSahBuilder(mesh, params).finish();
+    const std::vector<std::uint32_t> prims = mesh.hittable_triangles();
+    std::vector<Ref> root;
+    root.reserve(prims.size());
+    for (std::uint32_t p : prims) root.push_back({mesh.triangle(p).bounds(), p});
+    const BinnedSahSplitter splitter(mesh, params);
+    return build_kd_top_down(splitter, params, std::move(root), hittable_bounds(mesh, prims));
 }
 
 }  // namespace raybench
