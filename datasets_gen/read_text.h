@@ -5,6 +5,7 @@
 // and its size in memory.
 #include <cstddef>
 #include <istream>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -21,14 +22,14 @@ inline constexpr std::size_t longest_text_line = std::size_t(4) << 20;
 /// so is a read error. `kind` says what the file is not, in the message.
 template <class Fail>
 std::string read_text(std::istream& in, std::string_view kind, Fail fail) {
-    constexpr std::size_t piece = std::size_t(1) << 20;
+    constexpr std::size_t piece = std::size_t(64) << 10;
+    const auto buffer = std::make_unique_for_overwrite<char[]>(piece);
     std::string text;
     std::size_t line = 1, line_start = 0;
     while (in) {
         const std::size_t old_size = text.size();
-        text.resize(old_size + piece);
-        in.read(text.data() + old_size, std::streamsize(piece));
-        text.resize(old_size + std::size_t(in.gcount()));
+        in.read(buffer.get(), std::streamsize(piece));
+        text.append(buffer.get(), std::size_t(in.gcount()));
         for (std::size_t nl = text.find('\n', old_size); nl != std::string::npos; nl = text.find('\n', nl + 1)) {
             ++line;
             line_start = nl + 1;
