@@ -160,9 +160,18 @@ public:
 
     /// What testing n triangles costs, in triangle tests (KdBuildParams::block):
     /// n / block rounded up.
-    double blocks(std::size_t n) const { return double((n + params_.block - 1) >> block_shift_); }
+    double blocks(std::size_t n) const { return blocks_of(n, params_.block - 1, block_shift_); }
     double leaf(std::size_t n) const { return params_.intersection_cost * blocks(n); }
 
+private:
+    /// n / 2^shift rounded up (round = 2^shift - 1), converted from a
+    /// signed integer: from an unsigned 64-bit one x86 takes a branch and
+    /// several instructions.
+    static double blocks_of(std::size_t n, std::size_t round, int shift) {
+        return double(std::int64_t((n + round) >> shift));
+    }
+
+public:
     /// The prices of the planes through one cell.
     class CellPrices {
     public:
@@ -208,9 +217,7 @@ public:
             }
             inv_area_ = 1 / (e.x * e.y + e.y * e.z + e.z * e.x);
         }
-        // SahCost::blocks, converted from a signed integer: from an unsigned
-        // 64-bit one x86 takes a branch and several instructions.
-        double blocks(std::size_t n) const { return double(std::int64_t((n + block_round_) >> block_shift_)); }
+        double blocks(std::size_t n) const { return blocks_of(n, block_round_, block_shift_); }
         double traversal_, intersection_, empty_factor_;
         std::size_t block_round_;
         int block_shift_;
