@@ -39,12 +39,11 @@ TriMesh to_trimesh(const Mesh& mesh) {
     // out: no ray hits them, and the half-edge mesh refuses the first kind.
     for (const std::uint32_t f : mesh.hittable_triangles()) {
         const TriangleIndices& t = mesh.indices()[f];
-        const std::string corners =
-            std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " + std::to_string(t[2]);
         if (!tri.add_face(TriMesh::VertexHandle(int(t[0])), TriMesh::VertexHandle(int(t[1])),
                           TriMesh::VertexHandle(int(t[2])))
                  .is_valid())
-            throw SimplifyError("triangle " + std::to_string(f) + " (" + corners +
+            throw SimplifyError("triangle " + std::to_string(f) + " (" + std::to_string(t[0]) + ", " +
+                                std::to_string(t[1]) + ", " + std::to_string(t[2]) +
                                 ") is non-manifold or duplicate (OpenMesh refuses it); the decimater needs a manifold "
                                 "mesh");
     }
