@@ -17,6 +17,21 @@
 
 namespace raybench::testing {
 
+/// One structure's closest-hit and any-hit answers on a set of rays. A
+/// reference (brute force above all, the costliest structure to trace) is
+/// traced once and compared with every candidate.
+struct Answers {
+    std::vector<Hit> closest;
+    std::vector<std::uint8_t> any;
+};
+
+inline Answers answers(const Accelerator& accel, std::span<const Ray> rays) {
+    Answers a{std::vector<Hit>(rays.size()), std::vector<std::uint8_t>(rays.size())};
+    accel.intersect(rays, a.closest);
+    accel.occluded(rays, a.any);
+    return a;
+}
+
 struct Disagreement {
     std::size_t ray;
     Hit expected, got;
@@ -38,14 +53,6 @@ inline std::vector<Disagreement> closest_disagreements(std::span<const Hit> got,
     return out;
 }
 
-inline std::vector<Disagreement> closest_disagreements(const Accelerator& candidate, const Accelerator& reference,
-                                                       std::span<const Ray> rays, float rel_t_tolerance = 1e-4f) {
-    std::vector<Hit> got(rays.size()), expected(rays.size());
-    candidate.intersect(rays, got);
-    reference.intersect(rays, expected);
-    return closest_disagreements(got, expected, rel_t_tolerance);
-}
-
 /// Rays where `occluded` differs, from answers already traced.
 inline std::vector<std::size_t> any_disagreements(std::span<const std::uint8_t> got,
                                                   std::span<const std::uint8_t> expected) {
@@ -53,15 +60,6 @@ inline std::vector<std::size_t> any_disagreements(std::span<const std::uint8_t> 
     for (std::size_t i = 0; i < got.size(); ++i)
         if (got[i] != expected[i]) out.push_back(i);
     return out;
-}
-
-/// Rays where `occluded` differs between the two structures.
-inline std::vector<std::size_t> any_disagreements(const Accelerator& candidate, const Accelerator& reference,
-                                                  std::span<const Ray> rays) {
-    std::vector<std::uint8_t> got(rays.size()), expected(rays.size());
-    candidate.occluded(rays, got);
-    reference.occluded(rays, expected);
-    return any_disagreements(got, expected);
 }
 
 /// Distance, in double precision, from the segment of `ray` between t = 0 and

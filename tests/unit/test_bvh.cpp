@@ -89,29 +89,17 @@ const Mesh& test_mesh(const std::string& name) {
     return cache.emplace(name, std::move(m)).first->second;
 }
 
-struct Answers {
-    std::vector<Hit> hits;
-    std::vector<std::uint8_t> occluded;
-};
-
-Answers answers(const Accelerator& accel, std::span<const Ray> rays) {
-    Answers a{std::vector<Hit>(rays.size()), std::vector<std::uint8_t>(rays.size())};
-    accel.intersect(rays, a.hits);
-    accel.occluded(rays, a.occluded);
-    return a;
-}
-
 /// Same primitive, bit-identical t, u, v; and the same occlusion answer.
 void expect_identical(const Answers& expected, const Answers& got, std::span<const Ray> rays, const std::string& what) {
     std::size_t wrong = 0;
     for (std::size_t i = 0; i < rays.size() && wrong < 10; ++i) {
-        const Hit &e = expected.hits[i], &g = got.hits[i];
+        const Hit &e = expected.closest[i], &g = got.closest[i];
         const bool same = e.prim == g.prim && (!e.found() || (e.t == g.t && e.u == g.u && e.v == g.v));
-        if (!same || expected.occluded[i] != got.occluded[i]) {
+        if (!same || expected.any[i] != got.any[i]) {
             ++wrong;
             ADD_FAILURE() << what << " ray " << i << ": expected prim " << e.prim << " t " << e.t << " occluded "
-                          << int(expected.occluded[i]) << ", got prim " << g.prim << " t " << g.t << " occluded "
-                          << int(got.occluded[i]);
+                          << int(expected.any[i]) << ", got prim " << g.prim << " t " << g.t << " occluded "
+                          << int(got.any[i]);
         }
     }
 }
@@ -151,10 +139,10 @@ TEST_P(BvhAgreement, MatchesBruteForce) {
         const Answers got = answers(*bvh, rays);
         expect_identical(expected, got, rays, bvh->spec());
         // Against the double-precision reference: only edge-grazing rays differ.
-        const auto diffs = closest_disagreements(got.hits, exact.hits);
+        const auto diffs = closest_disagreements(got.closest, exact.closest);
         EXPECT_LE(diffs.size(), rays.size() / 100) << bvh->spec();
         expect_only_edge_disagreements(mesh, rays, diffs, 1e-4 * mesh.bounds().diagonal());
-        EXPECT_LE(any_disagreements(got.occluded, exact.occluded).size(), rays.size() / 100) << bvh->spec();
+        EXPECT_LE(any_disagreements(got.any, exact.any).size(), rays.size() / 100) << bvh->spec();
     }
 }
 
@@ -199,8 +187,8 @@ TEST_P(BvhEdgeCases, EmptyMesh) {
     const auto bvh = make_accelerator(spec(), empty);
     const std::vector<Ray> rays = {{{0, 0, 1}, {0, 0, -1}}};
     const Answers a = answers(*bvh, rays);
-    EXPECT_FALSE(a.hits[0].found());
-    EXPECT_EQ(a.occluded[0], 0);
+    EXPECT_FALSE(a.closest[0].found());
+    EXPECT_EQ(a.any[0], 0);
     EXPECT_EQ(bvh->stats().nodes, 0u);
     EXPECT_EQ(bvh->stats().sah_cost, 0.0);
 }
@@ -210,12 +198,12 @@ TEST_P(BvhEdgeCases, OneTriangle) {
     const auto bvh = make_accelerator(spec(), one);
     const std::vector<Ray> rays = {{{0.25f, 0.25f, 2}, {0, 0, -1}}, {{0.75f, 0.75f, 2}, {0, 0, -1}}};
     const Answers a = answers(*bvh, rays);
-    ASSERT_TRUE(a.hits[0].found());
-    EXPECT_EQ(a.hits[0].prim, 0);
-    EXPECT_FLOAT_EQ(a.hits[0].t, 2.0f);
-    EXPECT_FALSE(a.hits[1].found());
-    EXPECT_EQ(a.occluded[0], 1);
-    EXPECT_EQ(a.occluded[1], 0);
+    ASSERT_TRUE(a.closest[0].found());
+    EXPECT_EQ(a.closest[0].prim, 0);
+    EXPECT_FLOAT_EQ(a.closest[0].t, 2.0f);
+    EXPECT_FALSE(a.closest[1].found());
+    EXPECT_EQ(a.any[0], 1);
+    EXPECT_EQ(a.any[1], 0);
     // One leaf: the SAH cost is its triangle count, exactly.
     EXPECT_EQ(bvh->stats().nodes, 1u);
     EXPECT_EQ(bvh->stats().leaves, 1u);
@@ -266,11 +254,11 @@ TEST_P(BvhEdgeCases, TmaxBeforeTheFirstHitMisses) {
     const Answers b = answers(*bvh, exact);
     const Answers ref = answers(*brute, shortened);
     for (std::size_t i = 0; i < shortened.size(); ++i) {
-        EXPECT_TRUE(!a.hits[i].found() || a.hits[i].t < exact[i].tmax) << i;
-        EXPECT_TRUE(b.hits[i].found()) << i;
-        EXPECT_EQ(b.hits[i].t, exact[i].tmax) << i;
-        EXPECT_EQ(a.hits[i].prim, ref.hits[i].prim) << i;
-        EXPECT_EQ(a.occluded[i], ref.occluded[i]) << i;
+        EXPECT_TRUE(!a.closest[i].found() || a.closest[i].t < exact[i].tmax) << i;
+        EXPECT_TRUE(b.closest[i].found()) << i;
+        EXPECT_EQ(b.closest[i].t, exact[i].tmax) << i;
+        EXPECT_EQ(a.closest[i].prim, ref.closest[i].prim) << i;
+        EXPECT_EQ(a.any[i], ref.any[i]) << i;
     }
 }
 
@@ -853,16 +841,16 @@ TEST(TrianglePack, PaddingLanesAreNeverHit) {
         const std::vector<Ray> rays = {{{0, 0, 1}, {0, 0, -1}}, {{0, 0, 0}, {0, 0, 1}}, {{0, 0, -2}, {0, 0, 1}}};
         const Answers a = answers(*bvh, rays);
         for (std::size_t i = 0; i < rays.size(); ++i) {
-            ASSERT_TRUE(a.hits[i].found()) << kernel << " " << i;
-            EXPECT_EQ(a.hits[i].prim, 0) << kernel << " " << i;
-            EXPECT_EQ(a.hits[i].t, i == 1 ? 0.0f : std::abs(rays[i].org.z)) << kernel << " " << i;
+            ASSERT_TRUE(a.closest[i].found()) << kernel << " " << i;
+            EXPECT_EQ(a.closest[i].prim, 0) << kernel << " " << i;
+            EXPECT_EQ(a.closest[i].t, i == 1 ? 0.0f : std::abs(rays[i].org.z)) << kernel << " " << i;
         }
         const auto far = make_accelerator("bvh:kernel=" + kernel, away);
         const std::vector<Ray> through_origin = {{{-1, 0, 0}, {1, 0, 0}}, {{0, -1, 0}, {0, 1, 0}}};
         const Answers b = answers(*far, through_origin);
         for (std::size_t i = 0; i < through_origin.size(); ++i) {
-            EXPECT_FALSE(b.hits[i].found()) << kernel << " " << i;
-            EXPECT_EQ(b.occluded[i], 0) << kernel << " " << i;
+            EXPECT_FALSE(b.closest[i].found()) << kernel << " " << i;
+            EXPECT_EQ(b.any[i], 0) << kernel << " " << i;
         }
     }
 }

@@ -15,6 +15,8 @@
 namespace raybench {
 namespace {
 
+using testing::Answers;
+using testing::answers;
 using testing::any_disagreements;
 using testing::closest_disagreements;
 using testing::expect_only_edge_disagreements;
@@ -141,15 +143,14 @@ TEST(Cgal, ClosestAndAnyAgreeWithDoubleBruteForce) {
             for (bool bounded : {false, true}) {
                 SCOPED_TRACE(scene.name + " " + kernel.spec + (bounded ? " bounded" : " unbounded"));
                 const std::vector<Ray> rays = random_rays(scene.mesh, kernel.random_rays, 11, bounded);
-                const auto diffs = closest_disagreements(*cgal, *reference, rays);
+                const Answers cgal_answers = answers(*cgal, rays), expected_answers = answers(*reference, rays);
+                const std::vector<Hit>&got = cgal_answers.closest, &expected = expected_answers.closest;
+                const auto diffs = closest_disagreements(got, expected);
                 EXPECT_LE(diffs.size(), rays.size() / 100);
                 expect_only_edge_disagreements(scene.mesh, rays, diffs, 1e-6 * diagonal);
 
                 // Where both hit the same triangle, t, u and v are the same
                 // point to within float rounding of the two computations.
-                std::vector<Hit> got(rays.size()), expected(rays.size());
-                cgal->intersect(rays, got);
-                reference->intersect(rays, expected);
                 std::size_t hits = 0;
                 for (std::size_t i = 0; i < rays.size(); ++i) {
                     if (!got[i].found() || got[i].prim != expected[i].prim) continue;
@@ -164,12 +165,9 @@ TEST(Cgal, ClosestAndAnyAgreeWithDoubleBruteForce) {
 
                 // An any-hit disagreement must also be a ray grazing an edge of
                 // the triangle one of the two structures reports for it.
-                std::vector<Hit> cgal_hit(1), ref_hit(1);
-                for (std::size_t i : any_disagreements(*cgal, *reference, rays)) {
-                    cgal->intersect(std::span(&rays[i], 1), cgal_hit);
-                    reference->intersect(std::span(&rays[i], 1), ref_hit);
+                for (std::size_t i : any_disagreements(cgal_answers.any, expected_answers.any)) {
                     double dist = INFINITY;
-                    for (const Hit& h : {cgal_hit[0], ref_hit[0]})
+                    for (const Hit& h : {got[i], expected[i]})
                         if (h.found()) dist = std::min(dist, testing::edge_distance(scene.mesh, h.prim, rays[i]));
                     EXPECT_LE(dist, 1e-6 * diagonal) << "any-hit disagreement on ray " << i;
                 }

@@ -447,18 +447,8 @@ std::string hit_text(const Hit& h) {
     return h.found() ? "prim " + std::to_string(h.prim) + " t " + std::to_string(h.t) : "miss";
 }
 
-/// What brute force with one kernel answers for a set of rays.
-struct Answers {
-    std::vector<Hit> closest;
-    std::vector<std::uint8_t> any;
-};
-
-Answers answers(const Accelerator& accel, std::span<const Ray> rays) {
-    Answers a{std::vector<Hit>(rays.size()), std::vector<std::uint8_t>(rays.size())};
-    accel.intersect(rays, a.closest);
-    accel.occluded(rays, a.any);
-    return a;
-}
+using testing::Answers;
+using testing::answers;
 
 /// `spec` answers exactly as `brute` (brute force with the same kernel) did.
 void expect_same_as_brute(const Mesh& mesh, const std::string& spec, const Answers& brute, std::span<const Ray> rays) {
@@ -521,10 +511,10 @@ TEST(GridTraversal, FloatKernelsAgreeWithTheDoubleReference) {
         if (scene.name == "plane") continue;
         SCOPED_TRACE(scene.name);
         const std::vector<Ray> rays = test_rays(scene.mesh.bounds(), 3000, 12);
-        const auto reference = make_accelerator("brute:kernel=mt64", scene.mesh);
+        const Answers reference = answers(*make_accelerator("brute:kernel=mt64", scene.mesh), rays);
         for (const char* kernel : {"mt", "wt"}) {
             const auto grid = make_accelerator(std::string("grid:res=auto,kernel=") + kernel, scene.mesh);
-            const auto diffs = testing::closest_disagreements(*grid, *reference, rays);
+            const auto diffs = testing::closest_disagreements(answers(*grid, rays).closest, reference.closest);
             testing::expect_only_edge_disagreements(scene.mesh, rays, diffs, 1e-4 * scene.mesh.bounds().diagonal());
         }
     }

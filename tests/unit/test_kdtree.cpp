@@ -56,17 +56,6 @@ std::vector<Ray> test_rays(const Mesh& mesh, std::size_t count, std::uint64_t se
     return rays;
 }
 
-std::vector<Hit> closest_hits(const Accelerator& a, std::span<const Ray> rays) {
-    std::vector<Hit> hits(rays.size());
-    a.intersect(rays, hits);
-    return hits;
-}
-std::vector<std::uint8_t> any_hits(const Accelerator& a, std::span<const Ray> rays) {
-    std::vector<std::uint8_t> hits(rays.size());
-    a.occluded(rays, hits);
-    return hits;
-}
-
 /// Whether brute force's hit is one no spatial subdivision can reproduce: the
 /// ray runs parallel to an axis plane that the hit triangle does not reach
 /// (possible in rounding when the gap is below the kernel's precision, as on
@@ -79,29 +68,42 @@ bool kernel_hit_off_the_triangle(const Mesh& mesh, const Ray& ray, const Hit& hi
     return false;
 }
 
-/// The same kernel through the tree and through brute force: identical
-/// answers (same triangle, same t), so any difference is the traversal's.
-void expect_same_as_brute(const Mesh& mesh, std::span<const Ray> rays, const std::string& split,
-                          const std::string& kernel) {
-    const auto tree = make_accelerator(kd_spec(split, kernel), mesh);
-    const auto brute = make_accelerator("brute:kernel=" + kernel, mesh);
-    const std::vector<Hit> got = closest_hits(*tree, rays), expected = closest_hits(*brute, rays);
-    const std::vector<std::uint8_t> got_any = any_hits(*tree, rays), expected_any = any_hits(*brute, rays);
+/// `tree` (the kd-tree `what` with one kernel) answers as `brute` (brute force
+/// with the same kernel) did on `rays`: the same triangle at the same t, so
+/// any difference is the traversal's.
+void expect_same_as_brute(const Mesh& mesh, std::span<const Ray> rays, const Answers& tree, const Answers& brute,
+                          const std::string& what) {
     int reported = 0;
     std::size_t off_the_triangle = 0;
     for (std::size_t i = 0; i < rays.size(); ++i) {
-        if (kernel_hit_off_the_triangle(mesh, rays[i], expected[i])) {
+        const Hit &expected = brute.closest[i], &got = tree.closest[i];
+        if (kernel_hit_off_the_triangle(mesh, rays[i], expected)) {
             ++off_the_triangle;
             continue;
         }
-        const bool same = got[i].prim == expected[i].prim && (!got[i].found() || got[i].t == expected[i].t) &&
-                          got_any[i] == expected_any[i];
+        const bool same = got.prim == expected.prim && (!got.found() || got.t == expected.t) &&
+                          tree.any[i] == brute.any[i];
         if (!same && reported++ < 5)
-            ADD_FAILURE() << split << "/" << kernel << " ray " << i << ": brute prim " << expected[i].prim << " t "
-                          << expected[i].t << " any " << int(expected_any[i]) << ", kd-tree prim " << got[i].prim
-                          << " t " << got[i].t << " any " << int(got_any[i]);
+            ADD_FAILURE() << what << " ray " << i << ": brute prim " << expected.prim << " t " << expected.t
+                          << " any " << int(brute.any[i]) << ", kd-tree prim " << got.prim << " t " << got.t
+                          << " any " << int(tree.any[i]);
     }
-    EXPECT_LE(off_the_triangle, rays.size() / 50) << split << "/" << kernel;
+    EXPECT_LE(off_the_triangle, rays.size() / 50) << what;
+}
+
+Answers brute_answers(const Mesh& mesh, std::span<const Ray> rays, const std::string& kernel) {
+    return answers(*make_accelerator("brute:kernel=" + kernel, mesh), rays);
+}
+
+/// Every split with every kernel against brute force with that kernel, which
+/// is traced once per kernel (it costs more than all the trees).
+void expect_every_split_same_as_brute(const Mesh& mesh, std::span<const Ray> rays) {
+    for (const char* kernel : kernels) {
+        const Answers brute = brute_answers(mesh, rays, kernel);
+        for (const char* split : splits)
+            expect_same_as_brute(mesh, rays, answers(*make_accelerator(kd_spec(split, kernel), mesh), rays), brute,
+                                 kd_spec(split, kernel));
+    }
 }
 
 struct NamedMesh {
@@ -122,15 +124,17 @@ TEST(KdTree, EverySplitAndKernelAgreesWithBruteForce) {
     for (const NamedMesh& m : test_meshes()) {
         SCOPED_TRACE(m.name);
         const std::vector<Ray> rays = test_rays(m.mesh, 600, 11);
-        const auto reference = make_accelerator("brute:kernel=mt64", m.mesh);
-        for (const char* split : splits) {
-            for (const char* kernel : kernels) {
+        const Answers reference = brute_answers(m.mesh, rays, "mt64");
+        for (const std::string kernel : kernels) {
+            const Answers brute = kernel == "mt64" ? reference : brute_answers(m.mesh, rays, kernel);
+            for (const char* split : splits) {
                 SCOPED_TRACE(kd_spec(split, kernel));
-                expect_same_as_brute(m.mesh, rays, split, kernel);
+                const Answers tree = answers(*make_accelerator(kd_spec(split, kernel), m.mesh), rays);
+                expect_same_as_brute(m.mesh, rays, tree, brute, kd_spec(split, kernel));
                 // Against the double reference only near-edge rays may differ.
-                const auto tree = make_accelerator(kd_spec(split, kernel), m.mesh);
-                expect_only_edge_disagreements(m.mesh, rays, closest_disagreements(*tree, *reference, rays), 1e-4);
-                EXPECT_LE(any_disagreements(*tree, *reference, rays).size(), rays.size() / 100);
+                expect_only_edge_disagreements(m.mesh, rays, closest_disagreements(tree.closest, reference.closest),
+                                               1e-4);
+                EXPECT_LE(any_disagreements(tree.any, reference.any).size(), rays.size() / 100);
             }
         }
     }
@@ -495,8 +499,7 @@ TEST(KdTree, FlatSceneAlongAndThroughItsPlane) {
         rays.push_back({{x, y, 0}, {0, 0, i % 2 ? 1.0f : -1.0f}});      // starting on it
         rays.push_back({{x, y, 0.5f}, {dx, dy, -float(rng.uniform())}}); // obliquely down
     }
-    for (const char* split : splits)
-        for (const char* kernel : kernels) expect_same_as_brute(flat, rays, split, kernel);
+    expect_every_split_same_as_brute(flat, rays);
 
     // Straight down onto the square at (x, y): hit at t = 1, exactly.
     const auto accel = make_accelerator(kd_spec("sah"), flat);
@@ -516,8 +519,7 @@ TEST(KdTree, FlatSceneAlongAndThroughItsPlane) {
 TEST(KdTree, TmaxBeforeTheFirstHitMisses) {
     const Mesh& sphere = test_meshes()[0].mesh;
     std::vector<Ray> rays = test_rays(sphere, 400, 13);
-    const auto brute = make_accelerator("brute:kernel=mt64", sphere);
-    const std::vector<Hit> full = closest_hits(*brute, rays);
+    const std::vector<Hit> full = brute_answers(sphere, rays, "mt64").closest;
     std::vector<Ray> short_rays, long_rays;
     std::vector<std::int32_t> hit_prims;
     for (std::size_t i = 0; i < rays.size(); ++i) {
@@ -532,13 +534,12 @@ TEST(KdTree, TmaxBeforeTheFirstHitMisses) {
     ASSERT_GT(short_rays.size(), 100u);
     for (const char* split : splits) {
         const auto tree = make_accelerator(kd_spec(split), sphere);
-        const std::vector<Hit> s = closest_hits(*tree, short_rays), e = closest_hits(*tree, long_rays);
-        const std::vector<std::uint8_t> s_any = any_hits(*tree, short_rays), e_any = any_hits(*tree, long_rays);
+        const Answers s = answers(*tree, short_rays), e = answers(*tree, long_rays);
         for (std::size_t i = 0; i < short_rays.size(); ++i) {
-            EXPECT_FALSE(s[i].found()) << split << " ray " << i;
-            EXPECT_EQ(s_any[i], 0) << split << " ray " << i;
-            EXPECT_EQ(e[i].prim, hit_prims[i]) << split << " ray " << i;
-            EXPECT_EQ(e_any[i], 1) << split << " ray " << i;
+            EXPECT_FALSE(s.closest[i].found()) << split << " ray " << i;
+            EXPECT_EQ(s.any[i], 0) << split << " ray " << i;
+            EXPECT_EQ(e.closest[i].prim, hit_prims[i]) << split << " ray " << i;
+            EXPECT_EQ(e.any[i], 1) << split << " ray " << i;
         }
     }
 }
@@ -556,8 +557,7 @@ TEST(KdTree, AxisAlignedRaysWithSignedZeros) {
                 rays.push_back({o, d});
             }
     }
-    for (const char* split : splits)
-        for (const char* kernel : kernels) expect_same_as_brute(sphere, rays, split, kernel);
+    expect_every_split_same_as_brute(sphere, rays);
 }
 
 TEST(KdTree, OriginsOnSplitPlanes) {
@@ -583,7 +583,9 @@ TEST(KdTree, OriginsOnSplitPlanes) {
                 }
             }
             ASSERT_GT(rays.size(), 100u);
-            for (const char* kernel : kernels) expect_same_as_brute(m.mesh, rays, split, kernel);
+            for (const char* kernel : kernels)
+                expect_same_as_brute(m.mesh, rays, answers(*make_accelerator(kd_spec(split, kernel), m.mesh), rays),
+                                     brute_answers(m.mesh, rays, kernel), kd_spec(split, kernel));
         }
     }
 }
