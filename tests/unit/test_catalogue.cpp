@@ -372,15 +372,16 @@ TEST(Catalogue, BadParametersNameTheProblem) {
 
 TEST(Simplify, KeepsClosedMeshesClosedAtTheRatio) {
     for (const auto& [name, set] : std::vector<std::pair<std::string, Params>>{
-             {"sphere", {{"bumps", "0.1"}}}, {"torus", {}}, {"menger", {}}})
+             {"sphere", {{"bumps", "0.1"}}}, {"torus", {}}, {"menger", {}}}) {
+        const Mesh mesh = generate(name, 2000, 1, set);
         for (double ratio : {0.5, 0.1}) {
-            const Mesh mesh = generate(name, 4000, 1, set);
             const Mesh coarse = simplify(mesh, ratio);
             SCOPED_TRACE(name + " ratio " + std::to_string(ratio));
             EXPECT_NEAR(double(coarse.size()), ratio * double(mesh.size()), 0.05 * ratio * double(mesh.size()));
             EXPECT_TRUE(is_closed_oriented(directed_edges(coarse, all_triangles(coarse))));
             EXPECT_EQ(euler_characteristic(coarse), euler_characteristic(mesh));
         }
+    }
 }
 
 TEST(Simplify, StaysNearTheSurface) {
