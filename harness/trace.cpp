@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <time.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
@@ -78,6 +80,8 @@ void Tracer::trace(const Accelerator& accel, std::span<const Ray> rays, Query qu
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     r.cpu_seconds = double(cpu_ns.load()) * 1e-9;
+    r.threads = int(std::min<std::size_t>(
+        std::size_t(threads_), tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
 }
 
 void write_hits(const TraceResult& result, std::ostream& out) {

@@ -22,6 +22,10 @@ struct TraceResult {
     std::vector<std::uint8_t> occluded;
     double seconds = 0;      ///< wall time of the tracing alone
     double cpu_seconds = 0;  ///< CPU time of the tracing threads, summed over them
+    /// The threads the trace could run on: the Tracer's, or fewer where the
+    /// process's TBB thread limit is lower (the machine's cores; the threads
+    /// of the Embree device made last, while it lives).
+    int threads = 0;
 };
 
 /// Traces batches of rays on a fixed number of threads. The thread pool (a

@@ -69,6 +69,7 @@ COUNTERS = {
     "rays": "rays in the scene's ray set",
     "triangles": "triangles of the mesh traced (of the simplified mesh for scene@ratio)",
     "threads": "tracing and build threads",
+    "trace_threads": "threads the traces could run on, the fewest of any pass",
     "build_seconds": "median build time (s)",
     "memory_bytes": "everything the structure keeps: structure_bytes + geometry_bytes",
     "structure_bytes": "the structure alone",

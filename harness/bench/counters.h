@@ -25,6 +25,7 @@ inline constexpr CounterInfo steal_fraction{"steal_fraction", "—", "share of t
 inline constexpr CounterInfo rays{"rays", "rays", "rays in the scene's ray set"};
 inline constexpr CounterInfo triangles{"triangles", "triangles", "triangles of the mesh traced"};
 inline constexpr CounterInfo threads{"threads", "threads", "tracing and build threads"};
+inline constexpr CounterInfo trace_threads{"trace_threads", "threads", "threads the traces could run on, the fewest of any pass"};
 inline constexpr CounterInfo build_seconds{"build_seconds", "s", "median build time"};
 inline constexpr CounterInfo memory_bytes{"memory_bytes", "bytes", "structure_bytes + geometry_bytes"};
 inline constexpr CounterInfo structure_bytes{"structure_bytes", "bytes", "the structure alone"};
@@ -49,7 +50,7 @@ inline constexpr CounterInfo p99_hit_distance{"p99_hit_distance", "diagonals", "
 inline constexpr CounterInfo counter_table[] = {
     counter::rays_per_second, counter::trace_cpu_seconds, counter::baseline_ratio, counter::load_average,
     counter::steal_fraction,  counter::rays,           counter::triangles,        counter::threads,
-    counter::build_seconds,   counter::memory_bytes,   counter::structure_bytes,  counter::geometry_bytes,
+    counter::trace_threads,   counter::build_seconds,   counter::memory_bytes,   counter::structure_bytes,  counter::geometry_bytes,
     counter::bytes_per_triangle, counter::nodes_per_ray, counter::tris_per_ray,   counter::sah_cost,
     counter::misses,          counter::false_hits,     counter::wrong_prim,       counter::max_rel_t_error,
     counter::p99_rel_t_error, counter::trace_instructions_per_ray, counter::build_instructions_per_triangle,

@@ -119,7 +119,11 @@ std::string clock_text(double seconds) {
 class BenchRunner {
 public:
     BenchRunner(const Sweep& sweep, std::vector<BenchCase> cases, SceneCache& cache)
-        : sweep_(sweep), cases_(std::move(cases)), cache_(cache), start_(std::chrono::steady_clock::now()),
+        : sweep_(sweep),
+          most_threads_(*std::max_element(sweep.threads.begin(), sweep.threads.end())),
+          cases_(std::move(cases)),
+          cache_(cache),
+          start_(std::chrono::steady_clock::now()),
           measured_(cases_.size()) {}
 
     /// One Google Benchmark entry per repetition, in the order `seed` draws.
@@ -222,6 +226,18 @@ private:
         return *scene_;
     }
 
+    /// Whether benchmark i's structure may be kept for its next repetition.
+    /// Not an Embree one of fewer threads than the sweep's most: making an
+    /// Embree device sets the TBB thread limit of the whole process to the
+    /// device's threads until it is released (then to the most of those
+    /// left), so kept, it would run every later benchmark of more threads,
+    /// its builds and traces, on its few. It is built again, untimed, for
+    /// each repetition.
+    bool outlives_its_pass(std::size_t i) const {
+        const BenchCase& c = cases_[i];
+        return c.threads >= most_threads_ || parse_spec(c.accel).name() != "embree";
+    }
+
     /// Benchmark i's structure: kept from an earlier repetition, or built
     /// again where it had to make room for others.
     const Accelerator& structure(std::size_t i) {
@@ -261,13 +277,9 @@ private:
                 builds.push_back(accel->stats().build_seconds);
             }
             m.build_seconds = median(builds);
-            // With the sweep's most threads: an Embree device caps the whole
-            // process at the most threads of the devices alive (its TBB
-            // global_control), so one of fewer would hold every benchmark's
-            // build and traces to them.
+            // With the sweep's most threads (see outlives_its_pass).
             if (!sweep_.baseline.empty() && !s.baseline)
-                s.baseline = make_accelerator(sweep_.baseline, s.mesh,
-                                              BuildOptions{*std::max_element(sweep_.threads.begin(), sweep_.threads.end())});
+                s.baseline = make_accelerator(sweep_.baseline, s.mesh, BuildOptions{most_threads_});
             m.counted = accel->count(s.rays, c.query, m.counts);
             Tracer tracer(c.threads);
             const TraceResult r = tracer.trace(*accel, s.rays, c.query);
@@ -307,6 +319,7 @@ private:
         Tracer tracer(c.threads);
         TraceResult result, baseline_result;
         double wall = 0, cpu = 0, baseline_wall = 0;
+        int traced_on = c.threads;
         // The baseline traces the same rays on the same threads between the
         // timed passes, before this benchmark on odd passes and after it on
         // even ones (ABBA), so that neither always finds the warmer cache.
@@ -325,6 +338,7 @@ private:
             if (baseline && !baseline_first) trace_baseline();
             wall += result.seconds;
             cpu += result.cpu_seconds;
+            traced_on = std::min(traced_on, result.threads);
             benchmark::DoNotOptimize(result.hits.data());
             benchmark::DoNotOptimize(result.occluded.data());
         }
@@ -344,6 +358,7 @@ private:
         set_counter(st, counter::rays, double(s.rays.size()));
         set_counter(st, counter::triangles, tris);
         set_counter(st, counter::threads, c.threads);
+        set_counter(st, counter::trace_threads, traced_on);
         set_counter(st, counter::build_seconds, m.build_seconds);
         set_counter(st, counter::memory_bytes, double(b.structure_bytes + b.geometry_bytes));
         set_counter(st, counter::structure_bytes, double(b.structure_bytes));
@@ -371,6 +386,8 @@ private:
             set_counter(st, counter::p99_hit_distance, a.p99_hit_distance);
         }
         st.SetLabel(accel->spec());
+        if (!outlives_its_pass(i))
+            std::erase_if(built_, [i](const auto& b) { return b.first == i; });
     }
 
     void progress(std::size_t slot) {
@@ -383,6 +400,7 @@ private:
     }
 
     const Sweep& sweep_;
+    const int most_threads_;  ///< the sweep's largest `threads`
     std::vector<BenchCase> cases_;
     SceneCache& cache_;
     std::chrono::steady_clock::time_point start_;

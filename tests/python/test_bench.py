@@ -4,6 +4,7 @@ and Google Benchmark's own tools/compare.py reading raybench's results."""
 
 import hashlib
 import json
+import os
 import re
 import resource
 import shutil
@@ -294,6 +295,46 @@ def test_repetitions_are_interleaved_in_an_order_the_results_record(cli, tmp_pat
     assert order == progress_order(again.stderr)
     assert sorted(order) == sorted(3 * [f"ball/400/random/brute:kernel={k}/{q}/1" for k in ("mt", "wt")
                                         for q in ("closest", "any")])
+
+
+THREADS = """
+[run]
+accels = ["embree:quality=medium", "bvh:split=sah-binned"]
+queries = ["closest"]
+threads = [1, 2]
+repetitions = 3
+build_repetitions = 1
+min_time = 0.02
+
+[[scene]]
+name = "ball"
+generator = "sphere"
+tris = [2_000]
+rays = "random"
+ray_count = 20_000
+seed = 5
+"""
+
+
+def test_two_thread_repetitions_trace_on_two_threads_after_an_embree_device_of_one(cli, tmp_path):
+    # Making an Embree device limits the whole process to the device's
+    # threads while it lives. In the order of seed 1 the one-thread Embree
+    # structure is made after the baseline (of two threads, the sweep's most)
+    # and before two repetitions of each two-thread benchmark: kept for its
+    # next repetition, it held them all to one thread.
+    assert os.cpu_count() >= 2, "two threads need two cores"
+    sweep = tmp_path / "threads.toml"
+    sweep.write_text(THREADS)
+    r = cli("bench", "--config", sweep, "--order-seed", "1", "--out", tmp_path / "r.json", "--cache", tmp_path / "cache")
+    order = progress_order(r.stderr)
+    one_thread = order.index("ball/2000/random/embree:quality=medium/closest/1")
+    assert 0 < one_thread and sorted(name for name in order[one_thread:] if name.endswith("/2")) == [
+        f"ball/2000/random/{spec}/closest/2" for spec in ("bvh:split=sah-binned", "embree:quality=medium")
+        for _ in range(2)], order
+    repetitions = [e for e in json.loads((tmp_path / "r.json").read_text())["benchmarks"] if e["run_type"] == "iteration"]
+    assert len(repetitions) == 12
+    assert [(e["run_name"], e["trace_threads"]) for e in repetitions] == [
+        (e["run_name"], e["threads"]) for e in repetitions]
 
 
 def test_simplified_meshes_are_scored_against_the_full_mesh(cli, tmp_path):
