@@ -49,12 +49,12 @@ inline constexpr CounterInfo p99_hit_distance{"p99_hit_distance", "diagonals", "
 /// In DESIGN.md's order.
 inline constexpr CounterInfo counter_table[] = {
     counter::rays_per_second, counter::trace_cpu_seconds, counter::baseline_ratio, counter::load_average,
-    counter::steal_fraction,  counter::rays,           counter::triangles,        counter::threads,
-    counter::trace_threads,   counter::build_seconds,   counter::memory_bytes,   counter::structure_bytes,  counter::geometry_bytes,
-    counter::bytes_per_triangle, counter::nodes_per_ray, counter::tris_per_ray,   counter::sah_cost,
-    counter::misses,          counter::false_hits,     counter::wrong_prim,       counter::max_rel_t_error,
+    counter::steal_fraction, counter::rays, counter::triangles, counter::threads, counter::trace_threads,
+    counter::build_seconds, counter::memory_bytes, counter::structure_bytes, counter::geometry_bytes,
+    counter::bytes_per_triangle, counter::nodes_per_ray, counter::tris_per_ray, counter::sah_cost,
+    counter::misses, counter::false_hits, counter::wrong_prim, counter::max_rel_t_error,
     counter::p99_rel_t_error, counter::trace_instructions_per_ray, counter::build_instructions_per_triangle,
-    counter::simplify,       counter::max_hit_distance, counter::p99_hit_distance,
+    counter::simplify, counter::max_hit_distance, counter::p99_hit_distance,
 };
 
 /// Sets counter `c` of a benchmark.

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "accels/accelerator.h"
@@ -30,6 +31,11 @@ inline Answers answers(const Accelerator& accel, std::span<const Ray> rays) {
     accel.intersect(rays, a.closest);
     accel.occluded(rays, a.any);
     return a;
+}
+
+/// Brute force's answers with `kernel` (the reference when it is mt64).
+inline Answers brute_answers(const Mesh& mesh, std::span<const Ray> rays, const std::string& kernel) {
+    return answers(*make_accelerator("brute:kernel=" + kernel, mesh), rays);
 }
 
 struct Disagreement {

@@ -128,8 +128,7 @@ TEST_P(BruteKernels, AgreeWithDoublePrecisionUpToEdgeGrazingRays) {
     const auto& [generator, kernel] = GetParam();
     const Mesh mesh = generate(generator, 2000, 7, {});
     const std::vector<Ray> rays = generate_rays("random", mesh, 3000, 11);
-    const Answers reference = answers(*make_accelerator("brute:kernel=mt64", mesh), rays);
-    const Answers candidate = answers(*make_accelerator("brute:kernel=" + kernel, mesh), rays);
+    const Answers reference = brute_answers(mesh, rays, "mt64"), candidate = brute_answers(mesh, rays, kernel);
     const auto diffs = closest_disagreements(candidate.closest, reference.closest);
     EXPECT_LE(diffs.size(), rays.size() / 100);
     expect_only_edge_disagreements(mesh, rays, diffs, 1e-4 * mesh.bounds().diagonal());

@@ -109,13 +109,14 @@ void expect_identical(const Answers& expected, const Answers& got, std::span<con
 
 /// Brute force's answers, computed once per mesh, kernel and set of rays
 /// (keyed by the rays' bytes: two tests may trace different rays).
-const Answers& brute_answers(const std::string& mesh_name, const std::string& kernel, std::span<const Ray> rays) {
+const Answers& cached_brute_answers(const std::string& mesh_name, const std::string& kernel,
+                                    std::span<const Ray> rays) {
     static std::map<std::string, Answers> cache;
     const std::string_view bytes(reinterpret_cast<const char*>(rays.data()), rays.size_bytes());
     const std::string key = mesh_name + "/" + kernel + "/" + std::to_string(std::hash<std::string_view>{}(bytes));
     auto it = cache.find(key);
     if (it == cache.end())
-        it = cache.emplace(key, answers(*make_accelerator("brute:kernel=" + kernel, test_mesh(mesh_name)), rays)).first;
+        it = cache.emplace(key, brute_answers(test_mesh(mesh_name), rays, kernel)).first;
     return it->second;
 }
 
@@ -132,8 +133,8 @@ TEST_P(BvhAgreement, MatchesBruteForce) {
     // The same kernel through brute force: only traversal can differ, and it
     // must not (the build forbids FMA contraction, so every kernel computes
     // the same bits wherever it is inlined).
-    const Answers& expected = brute_answers(mesh_name, kernel, rays);
-    const Answers& exact = brute_answers(mesh_name, "mt64", rays);  // traced once for both traversals
+    const Answers& expected = cached_brute_answers(mesh_name, kernel, rays);
+    const Answers& exact = cached_brute_answers(mesh_name, "mt64", rays);  // traced once for both traversals
     for (const char* robust : {"1", "0"}) {
         const auto bvh = make_accelerator("bvh:" + options + ",robust=" + robust, mesh);
         const Answers got = answers(*bvh, rays);
@@ -823,7 +824,7 @@ TEST(TrianglePack, LeavesOfSeveralPacksMatchBruteForce) {
     // two to four packs each, the last one padded.
     const Mesh& mesh = test_mesh("sphere");
     const std::vector<Ray> rays = random_rays(mesh, 1000, 43);
-    const Answers& expected = brute_answers("sphere", "mt", rays);
+    const Answers& expected = cached_brute_answers("sphere", "mt", rays);
     for (const char* width : {"2", "8"}) {
         const auto bvh = make_accelerator(std::string("bvh:split=median,leaf=13,width=") + width, mesh);
         expect_identical(expected, answers(*bvh, rays), rays, bvh->spec());

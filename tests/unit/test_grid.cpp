@@ -449,6 +449,7 @@ std::string hit_text(const Hit& h) {
 
 using testing::Answers;
 using testing::answers;
+using testing::brute_answers;
 
 /// `spec` answers exactly as `brute` (brute force with the same kernel) did.
 void expect_same_as_brute(const Mesh& mesh, const std::string& spec, const Answers& brute, std::span<const Ray> rays) {
@@ -470,7 +471,7 @@ void expect_same_as_brute(const Mesh& mesh, const std::string& spec, const Answe
 
 void expect_same_as_brute(const Mesh& mesh, const std::string& spec, const std::string& kernel,
                           std::span<const Ray> rays) {
-    expect_same_as_brute(mesh, spec, answers(*make_accelerator("brute:kernel=" + kernel, mesh), rays), rays);
+    expect_same_as_brute(mesh, spec, brute_answers(mesh, rays, kernel), rays);
 }
 
 struct Scene {
@@ -494,7 +495,7 @@ TEST(GridTraversal, SameKernelAgreesExactlyWithBruteForce) {
         SCOPED_TRACE(scene.name);
         const std::vector<Ray> rays = test_rays(scene.mesh.bounds(), 600, 11);
         for (const std::string kernel : {"wt", "mt64", "mt"}) {
-            const Answers brute = answers(*make_accelerator("brute:kernel=" + kernel, scene.mesh), rays);
+            const Answers brute = brute_answers(scene.mesh, rays, kernel);
             for (const std::string& res : resolutions)
                 for (const char* insert : {"sat", "bbox"})
                     expect_same_as_brute(scene.mesh, "grid:" + res + ",insert=" + insert + ",kernel=" + kernel,
@@ -511,7 +512,7 @@ TEST(GridTraversal, FloatKernelsAgreeWithTheDoubleReference) {
         if (scene.name == "plane") continue;
         SCOPED_TRACE(scene.name);
         const std::vector<Ray> rays = test_rays(scene.mesh.bounds(), 3000, 12);
-        const Answers reference = answers(*make_accelerator("brute:kernel=mt64", scene.mesh), rays);
+        const Answers reference = brute_answers(scene.mesh, rays, "mt64");
         for (const char* kernel : {"mt", "wt"}) {
             const auto grid = make_accelerator(std::string("grid:res=auto,kernel=") + kernel, scene.mesh);
             const auto diffs = testing::closest_disagreements(answers(*grid, rays).closest, reference.closest);

@@ -91,10 +91,6 @@ void expect_same_as_brute(const Mesh& mesh, std::span<const Ray> rays, const Ans
     EXPECT_LE(off_the_triangle, rays.size() / 50) << what;
 }
 
-Answers brute_answers(const Mesh& mesh, std::span<const Ray> rays, const std::string& kernel) {
-    return answers(*make_accelerator("brute:kernel=" + kernel, mesh), rays);
-}
-
 /// Every split with every kernel against brute force with that kernel, which
 /// is traced once per kernel (it costs more than all the trees).
 void expect_every_split_same_as_brute(const Mesh& mesh, std::span<const Ray> rays) {
