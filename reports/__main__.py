@@ -10,7 +10,7 @@ import os
 import signal
 import sys
 
-from . import history, trial
+from . import history, interrupt, trial
 from .advise import Refused as AdviceRefused
 from .advise import Request, advise, render
 from .compare import METRIC_CHOICES, Refused, Thresholds, compare_files, has_regression
@@ -231,34 +231,19 @@ def main(argv=None):
         return 2
 
 
-class Signalled(BaseException):
-    """SIGTERM or SIGHUP, raised where the command is, as Python raises
-    KeyboardInterrupt for SIGINT: the cleanup of its atomic writes (the
-    temporary files and folders beside their targets) then runs."""
-
-    def __init__(self, signum):
-        super().__init__(signum)
-        self.signum = signum
-
-
-def _raise_signalled(signum, _frame):
-    raise Signalled(signum)
-
-
 def run_command():
     """main() as a process: a signal ends it after the cleanup, by the
     signal's default action (as raybench does; the shell says 128 + N) and
     without a traceback. An ignored signal stays ignored (nohup). Output
     into a pipe whose reader has left ends it as SIGPIPE ends any program,
     silently."""
-    for sig in (signal.SIGTERM, signal.SIGHUP):
-        if signal.getsignal(sig) is not signal.SIG_IGN:
-            signal.signal(sig, _raise_signalled)
+    interrupt.install()
     try:
         code = main()
+        interrupt.check()  # a signal whose exception Python dropped
         sys.stdout.flush()  # here, not at exit, where a reader that left could not be handled
         return code
-    except (KeyboardInterrupt, Signalled, BrokenPipeError) as e:
+    except (KeyboardInterrupt, interrupt.Signalled, BrokenPipeError) as e:
         signum = {KeyboardInterrupt: signal.SIGINT, BrokenPipeError: signal.SIGPIPE}.get(type(e)) or e.signum
         # Python's own flush of stdout at exit would fail again.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

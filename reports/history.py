@@ -16,6 +16,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import interrupt
 from .compare import (Thresholds, counter_changes, counter_table, failure_list, failures, has_regression,
                       judge_benchmark, load_note, markdown_table, power_note, summary)
 from .model import (AUTO, DETERMINISTIC, WRONG_ANSWERS, Catalogue, Results, compiled_commit, finite_number, load_results, parse_name,
@@ -141,6 +142,7 @@ def _add_to(path, db, results_path, results: Results, digest) -> int:
             conn.execute("BEGIN IMMEDIATE")
             try:
                 run_id = _insert(conn, db, results_path, results, digest)
+                interrupt.check()
                 conn.execute("COMMIT")
             except BaseException:
                 if conn.in_transaction:  # SQLite rolls back itself on some errors (a full disk)

@@ -18,7 +18,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import plots
+from . import interrupt, plots
 from .compare import Thresholds, load_note
 from .history import NothingCompared, check_run, history_page
 from .model import COUNTERS, Catalogue, ResultsError, load_all, write_atomically
@@ -248,6 +248,7 @@ def index_page(results, benchmarks, sections, palette, has_history, has_stabilit
 
 def replace_dir(built: Path, out: Path):
     """Puts a finished folder at out; an existing out is removed only after."""
+    interrupt.check()
     old = None
     if out.exists():
         old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=out.parent))

@@ -20,6 +20,8 @@ from functools import cached_property
 from pathlib import Path
 from typing import Iterable, Mapping
 
+from . import interrupt
+
 # --- benchmark names ----------------------------------------------------------
 
 QUERIES = ("closest", "any")
@@ -652,6 +654,7 @@ def write_atomically(path, text: str):
     try:
         with open(temp, "x", encoding="utf-8") as f:
             f.write(text)
+        interrupt.check()
         os.replace(temp, path)
     except OSError as e:
         remove_quietly(temp)

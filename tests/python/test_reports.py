@@ -275,6 +275,37 @@ def test_a_signal_leaves_the_old_report_and_no_temporary_folder(report, results_
     assert sorted(os.listdir(tmp_path)) == ["report"] and sorted(os.listdir(out)) == before
 
 
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_whose_exception_python_dropped_still_stops_the_write(tmp_path, sig):
+    # The signal arrives in a finaliser, where Python prints "Exception
+    # ignored in" and drops what the handler raised (as it once did in
+    # logging's lock release, with the report then put in place): the write
+    # after it must still not replace the file, and the process ends by it.
+    target = tmp_path / "table.md"
+    target.write_text("old")
+    script = f"""
+import os, signal
+from reports.__main__ import run_command
+from reports import __main__, model
+
+class SignalInFinaliser:
+    def __del__(self):
+        os.kill(os.getpid(), {int(sig)})
+
+def main():
+    SignalInFinaliser()
+    model.write_atomically({str(target)!r}, "new")
+    return 0
+
+__main__.main = main
+raise SystemExit(run_command())
+"""
+    r = subprocess.run([sys.executable, "-c", script], cwd=REPO, capture_output=True, text=True, timeout=60)
+    assert "Exception ignored" in r.stderr, r.stderr  # the case is the one meant: the exception was dropped
+    assert r.returncode == -sig, r.stderr
+    assert target.read_text() == "old" and sorted(os.listdir(tmp_path)) == ["table.md"]
+
+
 def test_output_into_a_closed_pipe_ends_the_command_silently(results_file):
     # `reports table ... | head -1` where head has already left.
     read, write = os.pipe()
