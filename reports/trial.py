@@ -58,12 +58,12 @@ NIGHTLY = _sweep(["bvh:split=sah-binned", "bvh:split=median"], "bvh:split=sah-bi
 # The same names measured with costlier work: each benchmark on the left of
 # RENAMED is traced as on the right and renamed, so its numbers are real
 # measurements of what the code under that name would do had it regressed so.
-COSTLIER = _sweep(["bvh:split=median", "kdtree:split=sah"], "bvh:split=sah-binned")
+COSTLIER = _sweep(["bvh:split=median", "kdtree:split=sah,ct=15"], "bvh:split=sah-binned")
 RENAMED = {
     # 25-35% slower to trace: median splits instead of SAH
     "ball/20000/random/bvh:split=median/closest/1": "ball/20000/random/bvh:split=sah-binned/closest/1",
-    # a kd-tree builds about 15x slower and keeps more memory than a median BVH
-    "ball/20000/random/kdtree:split=sah/closest/1": "ball/20000/random/bvh:split=median/closest/1",
+    # a kd-tree of Wald & Havran's costs builds about 6x slower and keeps 17% more memory than a median BVH
+    "ball/20000/random/kdtree:split=sah,ct=15/closest/1": "ball/20000/random/bvh:split=median/closest/1",
     # Möller–Trumbore where the watertight kernel was: more false hits and wrong triangles
     "edges/20000/edges/bvh:split=sah-binned/closest/1": "edges/20000/edges/bvh:split=sah-binned,kernel=wt/closest/1",
 }

@@ -73,7 +73,7 @@ struct KdBuildParams {
     KdSplit split = KdSplit::sah;
     std::uint32_t leaf_size = 8;  ///< spatial/median/mom: split nodes with more triangles
     int max_depth = 0;            ///< 0: 8 + 1.3 log2(N), the bound of Wald & Havran
-    double traversal_cost = 15;     ///< K_T
+    double traversal_cost = 40;     ///< K_T (PERFORMANCE.md: why not Wald & Havran's 15)
     double intersection_cost = 20;  ///< K_I
     double empty_factor = 0.8;    ///< lambda: the cost of a split with one empty side is scaled by this
     std::uint32_t bins = 32;        ///< sah_binned: equal slices per axis (at most one per triangle), their boundaries the candidate planes

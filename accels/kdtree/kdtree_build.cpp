@@ -17,8 +17,9 @@ std::vector<ParamInfo> kdtree_params() {
         kernel_param(),
         {"leaf", "8", "spatial/median/mom: largest leaf before a split is forced", {}, N::integer, 1, 1 << 20},
         {"depth", "0", "maximum depth, 0 = 8 + 1.3 log2(N)", {}, N::integer, 0, kd_depth_limit},
-        {"ct", "15", "sah, sah-binned: cost of a traversal step K_T", {}, N::real, 0, 1e6},
-        {"ci", "20", "sah, sah-binned: cost of a triangle test K_I", {}, N::real, 1e-6, 1e6},
+        {"ct", "40", "sah, sah-binned: cost of a traversal step K_T (against K_I for a pack of four triangles)", {}, N::real, 0,
+         1e6},
+        {"ci", "20", "sah, sah-binned: cost of a leaf's triangle test K_I, per pack of four", {}, N::real, 1e-6, 1e6},
         {"empty", "0.8", "sah, sah-binned: factor lambda on the cost of a split with an empty side", {}, N::real, 0, 1},
         {"bins", "32",
          "sah-binned: equal slices per axis (at most one per triangle of the cell), whose boundaries are the "

@@ -11,6 +11,11 @@
 // when no plane costs less than K_I N, or at the depth bound. Planes on the
 // cell's faces are not candidates (they would cut off a flat empty slab
 // forever, each time earning the empty bonus).
+//
+// N counts a leaf's packs of four (the kernel's leaf_block: SahCost::blocks),
+// tested at once, not its triangles: against such a test a traversal step
+// costs more than Wald & Havran's K_T = 15 to K_I = 20 says, and the default
+// K_T is 40 (measured: PERFORMANCE.md).
 #include <algorithm>
 #include <array>
 #include <bit>

@@ -119,7 +119,7 @@ def test_costlier_tracing_and_building_are_flagged_in_instructions(counted_runs,
     speed = {row[0]: row for row in speed_rows(r.stdout)}
     assert speed[slower][1] == "instructions" and float(speed[slower][4].rstrip("%")) > 1, r.stdout
     # A kd-tree's SAH build under the median BVH's name: more instructions per triangle.
-    bigger = SHORTER_NAMES["ball/5000/random/kdtree:split=sah/closest/1"]
+    bigger = SHORTER_NAMES["ball/5000/random/kdtree:split=sah,ct=15/closest/1"]
     assert (bigger, "build_instructions_per_triangle") in {(row[0], row[1]) for row in counter_rows(r.stdout)}
 
 

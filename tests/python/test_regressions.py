@@ -19,7 +19,7 @@ from conftest import REPO
 from test_reports import reports_cli
 
 SLOWER = RENAMED["ball/20000/random/bvh:split=median/closest/1"]
-BIGGER = RENAMED["ball/20000/random/kdtree:split=sah/closest/1"]
+BIGGER = RENAMED["ball/20000/random/kdtree:split=sah,ct=15/closest/1"]
 LESS_ACCURATE = RENAMED["edges/20000/edges/bvh:split=sah-binned/closest/1"]
 
 

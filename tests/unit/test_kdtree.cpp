@@ -354,7 +354,7 @@ TEST(KdTree, EverySplitBuildsTheSerialTreeOnOneTwoAndFourThreads) {
     // all) is the reference.
     const std::vector<NamedMesh> meshes = {
         {"bumpy sphere", generate("sphere", 1200, 21, {{"bumps", "0.05"}})},
-        {"soup", generate("soup", 800, 22, {{"size", "0.1"}})},
+        {"soup", generate("soup", 1600, 22, {{"size", "0.1"}})},
     };
     for (const NamedMesh& m : meshes) {
         for (const char* spec : {"kdtree:split=spatial", "kdtree:split=median", "kdtree:split=mom",
