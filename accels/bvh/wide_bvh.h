@@ -60,13 +60,13 @@ std::size_t open_children(std::span<const BvhNode> binary, std::uint32_t n, std:
 /// Collapses a binary tree: each wide node takes its binary node's children
 /// and keeps opening the inner child of largest area until it has W.
 template <int W>
-std::vector<WideNode<W>> collapse(std::span<const BvhNode> binary) {
-    std::vector<WideNode<W>> wide;
+HugeVector<WideNode<W>> collapse(std::span<const BvhNode> binary) {
+    HugeVector<WideNode<W>> wide;
     if (binary.empty()) return wide;
     if constexpr (W == 2) {
         // Nothing to open: wide node k is the builder's pair (2k + 2, 2k + 3),
         // in the builder's order (what the walk below gives too), one node
-        // per pair, filled in parallel.
+        // per pair, every field filled in parallel.
         if (!binary[0].is_leaf()) {
             wide.resize((binary.size() - 2) / 2);
             tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wide.size(), 4096),
@@ -129,8 +129,7 @@ public:
             mesh, std::span<BvhNode>(tree.nodes), tree.order,
             [](const BvhNode& n) { return std::pair{n.index, n.count}; },  // an inner node counts 0
             [](BvhNode& n, std::uint32_t first_pack) { n.index = first_pack; });
-        const std::vector<WideNode<W>> wide = collapse<W>(tree.nodes);
-        nodes_.assign(wide.begin(), wide.end());
+        nodes_ = collapse<W>(tree.nodes);
         binary_ = measure(tree.nodes);
     }
 

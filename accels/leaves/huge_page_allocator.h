@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <memory>
 #include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace raybench {
@@ -47,6 +49,19 @@ struct HugePageAllocator {
         if (n * sizeof(T) < huge_page) return ::operator delete(p, cache_line);
         munmap(p, rounded(n * sizeof(T)));
     }
+    /// resize() default-initialises: a trivial T's memory is left as mmap
+    /// gave it, so that the parallel fill after it is its first touch and the
+    /// kernel clears the pages on every thread, not all on one (with zeroing,
+    /// a 1M-triangle BVH build spent a third of its two-thread time there).
+    template <class U>
+    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+
     template <class U>
     bool operator==(const HugePageAllocator<U>&) const { return true; }
 
@@ -54,7 +69,8 @@ private:
     static std::size_t rounded(std::size_t bytes) { return (bytes + huge_page - 1) / huge_page * huge_page; }
 };
 
-/// The array type of the big per-structure arrays (nodes, triangles).
+/// The array type of the big per-structure arrays (nodes, triangles). Sized
+/// by resize(n), a trivial T's elements are uninitialised: fill them all.
 template <class T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;
 

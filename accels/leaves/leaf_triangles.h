@@ -5,9 +5,12 @@
 // through an index per triangle, and tests a pack at once through the
 // kernel's overload of `intersect(ray data, pack, tmin, tmax)`
 // (moller_trumbore_pack.h, watertight_pack.h).
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <bit>
 #include <concepts>
+#include <numeric>
 #include <span>
 #include <utility>
 
@@ -89,25 +92,35 @@ public:
     /// one padded (TrianglePack::padding's lanes), and points each leaf at its
     /// first pack: afterwards a leaf names a pack index. `run(node)` is the
     /// node's (first index into `ids`, count), the count 0 for an inner node;
-    /// `point(node, first_pack)` repoints a leaf.
+    /// `point(node, first_pack)` repoints a leaf and keeps its count.
+    ///
+    /// A leaf's first pack is the sum of the packs before it: counted per
+    /// chunk of nodes in parallel, summed over the chunks, then each chunk's
+    /// leaves copied in parallel from its first pack on. The packs, sized
+    /// untouched, are first touched there, on every thread.
     template <class Node, class Run, class Point>
     LeafTriangles(const Mesh& mesh, std::span<Node> nodes, std::span<const std::uint32_t> ids, Run&& run,
                   Point&& point)
         : triangles_(ids.size()) {
-        std::size_t total = 0;
-        for (const Node& n : nodes) total += packs_for(run(n).second);
-        packs_.assign(total, TrianglePack::padding());
-        std::uint32_t next = 0;
-        for (Node& n : nodes) {
-            const auto [first, count] = run(n);
-            if (count == 0) continue;
-            for (std::uint32_t i = 0; i < count; ++i) {
-                const std::uint32_t id = ids[first + i];
-                packs_[next + i / TrianglePack::size].set(int(i % TrianglePack::size), mesh.triangle(id), id);
+        constexpr std::size_t chunk = 4096;
+        const std::size_t chunks = (nodes.size() + chunk - 1) / chunk;
+        const auto chunk_nodes = [&](std::size_t c) { return nodes.subspan(c * chunk, std::min(chunk, nodes.size() - c * chunk)); };
+        std::vector<std::size_t> first_pack(chunks + 1, 0);
+        tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+            for (const Node& n : chunk_nodes(c)) first_pack[c + 1] += packs_for(run(n).second);
+        });
+        std::partial_sum(first_pack.begin(), first_pack.end(), first_pack.begin());
+        packs_.resize(first_pack.back());
+        tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+            std::uint32_t next = std::uint32_t(first_pack[c]);
+            for (Node& n : chunk_nodes(c)) {
+                const auto [first, count] = run(n);
+                if (count == 0) continue;
+                copy_leaf(mesh, ids.subspan(first, count), next);
+                point(n, next);
+                next += packs_for(count);
             }
-            point(n, next);
-            next += packs_for(count);
-        }
+        });
     }
 
     PackedTriangles leaf(std::uint32_t first_pack, std::uint32_t count) const {
@@ -132,6 +145,13 @@ public:
     std::size_t bytes() const { return packs_.size() * sizeof(TrianglePack); }
 
 private:
+    void copy_leaf(const Mesh& mesh, std::span<const std::uint32_t> leaf, std::uint32_t first_pack) {
+        for (std::uint32_t p = 0; p < packs_for(std::uint32_t(leaf.size())); ++p)
+            packs_[first_pack + p] = TrianglePack::padding();
+        for (std::size_t i = 0; i < leaf.size(); ++i)
+            packs_[first_pack + i / TrianglePack::size].set(int(i % TrianglePack::size), mesh.triangle(leaf[i]), leaf[i]);
+    }
+
     HugeVector<TrianglePack> packs_;
     std::size_t triangles_ = 0;
 };
