@@ -17,6 +17,7 @@
 
 #include "accels/bvh/node.h"
 #include "accels/core/aabb.h"
+#include "accels/leaves/huge_page_allocator.h"
 
 namespace raybench {
 
@@ -50,7 +51,7 @@ inline constexpr float sah_traversal_cost = 1.0f;
 inline constexpr float sah_intersection_cost = 1.0f;
 
 struct BuiltTree {
-    std::vector<BvhNode> nodes;
+    HugeVector<BvhNode> nodes;  ///< filled in parallel (top_down.h)
     std::vector<std::uint32_t> order;  ///< primitive ids in leaf order
 };
 

@@ -176,8 +176,10 @@ public:
         if (refs_.empty()) return tree;
         const std::uint32_t count = std::uint32_t(refs_.size());
         Subtree root = build(0, count, 0, bounds_of(refs_, 0, count));
-        // The root, the unused slot 1 if it has children, then the pairs.
+        // The root, the unused slot 1 if it has children, then the pairs;
+        // lay_out writes all but slot 1 (resize leaves them unwritten).
         tree.nodes.resize(root.slots == 0 ? 1 : 2 + root.slots);
+        if (root.slots != 0) tree.nodes[1] = BvhNode{};
         lay_out(root, tree.nodes, 0, 2);
         tree.order.resize(refs_.size());
         for (std::size_t i = 0; i < refs_.size(); ++i) tree.order[i] = refs_[i].id;
@@ -259,7 +261,7 @@ private:
 
     /// Writes subtree `s` into `out`: its root at `at`, the nodes below it
     /// from `below` on, in the depth-first layout.
-    static void lay_out(Subtree& s, std::vector<BvhNode>& out, std::uint32_t at, std::uint32_t below) {
+    static void lay_out(Subtree& s, HugeVector<BvhNode>& out, std::uint32_t at, std::uint32_t below) {
         if (s.children) {
             out[at] = s.nodes[0];
             out[at].index = below;

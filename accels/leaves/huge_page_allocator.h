@@ -49,13 +49,15 @@ struct HugePageAllocator {
         if (n * sizeof(T) < huge_page) return ::operator delete(p, cache_line);
         munmap(p, rounded(n * sizeof(T)));
     }
-    /// resize() default-initialises: a trivial T's memory is left as mmap
-    /// gave it, so that the parallel fill after it is its first touch and the
-    /// kernel clears the pages on every thread, not all on one (with zeroing,
-    /// a 1M-triangle BVH build spent a third of its two-thread time there).
+    /// resize() leaves a trivially copyable element (an implicit-lifetime
+    /// type, which the allocation itself creates) as mmap gave it, so that
+    /// the parallel fill after it is its first touch and the kernel clears
+    /// the pages on every thread, not all on one (with zeroing, a 1M-triangle
+    /// BVH build spent a third of its two-thread time there).
     template <class U>
     void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
-        ::new (static_cast<void*>(p)) U;
+        if constexpr (!(std::is_trivially_copyable_v<U> && std::is_trivially_destructible_v<U>))
+            ::new (static_cast<void*>(p)) U();
     }
     template <class U, class... Args>
     void construct(U* p, Args&&... args) {
@@ -70,7 +72,7 @@ private:
 };
 
 /// The array type of the big per-structure arrays (nodes, triangles). Sized
-/// by resize(n), a trivial T's elements are uninitialised: fill them all.
+/// by resize(n), trivially copyable elements are unwritten: fill them all.
 template <class T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;
 
