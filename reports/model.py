@@ -218,6 +218,13 @@ def compiled_commit(context: Mapping) -> str:
     return str(context.get("raybench_commit") or context.get("raybench_git_commit") or "?")
 
 
+def short_commit(context: Mapping, digits: int) -> str:
+    """compiled_commit to `digits` hex digits, keeping its `-dirty`: a
+    label must not pass uncommitted code off as the commit."""
+    commit, dirty, _ = compiled_commit(context).partition("-dirty")
+    return commit[:digits] + dirty
+
+
 # --- what the results say about their structures and scenes -------------------
 
 BLOCK = "raybench"  # the result file's top-level object beside context and benchmarks
@@ -608,7 +615,7 @@ def run_labels(groups: list[list[Results]]) -> list[str]:
     def label(files, how):
         first = files[0]
         name = Path(first.path).name.removesuffix(".json") + ("+" if len(files) > 1 else "")
-        parts = [name, compiled_commit(first.context)[:8], str(first.context.get("date", ""))[:16]]
+        parts = [name, short_commit(first.context, 8), str(first.context.get("date", ""))[:16]]
         return " ".join(parts[:how + 1]) if how < 3 else f"{name} #{groups.index(files) + 1}"
 
     for how in range(4):

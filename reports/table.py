@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 
-from .model import BASELINE, ResultsError, compiled_commit, load_results
+from .model import BASELINE, ResultsError, load_results, short_commit
 
 
 def _fmt(v, digits=3):
@@ -64,7 +64,7 @@ def speed_table(paths, baseline=BASELINE, warn=None) -> str:
         out.append(f"CPU: {c.get('cpu_model', '?')}, {c.get('num_cpus', '?')} cores, load average "
                    f"{', '.join(f'{x:.2f}' for x in c.get('load_avg', []))}; {c.get('raybench_build_type', '?')} "
                    f"build, {c.get('raybench_compiler', '?')} {c.get('raybench_cxx_flags', '')}; "
-                   f"Embree {c.get('embree_version', '?')}; commit {compiled_commit(c)[:12]}; "
+                   f"Embree {c.get('embree_version', '?')}; commit {short_commit(c, 12)}; "
                    f"sweep {c.get('sweep_file', '?')}")
         found = {key: _baseline_of(path, f"scene '{key[0]}' ({key[1]} triangles, {key[2]} rays, {key[3]} threads)",
                                    specs, baseline) for key, specs in groups.items()}

@@ -107,3 +107,12 @@ def test_not_a_result_file(tmp_path):
     bad.write_text("{")
     code, _, err = table(str(bad))
     assert code == 2 and "bad.json" in err
+
+
+@pytest.mark.parametrize("commit, shown", [("0123456789abcdef0123", "commit 0123456789ab;"),
+                                           ("0123456789abcdef0123-dirty", "commit 0123456789ab-dirty;")])
+def test_the_context_names_the_commit_and_whether_it_was_dirty(tmp_path, commit, shown):
+    data = make_results(reps=1, noise=0.0, tris=[1000], threads=(1,), specs=["embree:quality=medium"])
+    data["context"]["raybench_commit"] = commit
+    code, text, _ = table(write(tmp_path / "results.json", data))
+    assert code == 0 and shown in text.splitlines()[0], text
