@@ -12,6 +12,7 @@
 // children are tested by one 2-lane slab test.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <bit>
@@ -124,13 +125,18 @@ class WideBvh {
 public:
     WideBvh(const Mesh& mesh, const Spec& spec) : robust_(bvh_robust(spec)), degenerate_(mesh.degenerate_count()) {
         BuiltTree tree = build_bvh(bvh_split(spec), prim_refs(mesh), bvh_build_params(spec));
-        // Leaves now name their first pack.
-        triangles_ = LeafTriangles(
-            mesh, std::span<BvhNode>(tree.nodes), tree.order,
-            [](const BvhNode& n) { return std::pair{n.index, n.count}; },  // an inner node counts 0
-            [](BvhNode& n, std::uint32_t first_pack) { n.index = first_pack; });
-        nodes_ = collapse<W>(tree.nodes);
-        binary_ = measure(tree.nodes);
+        // The tree's measures, a serial walk, beside the parallel copy of the
+        // leaves: the walk reads inner nodes' indices and leaves' counts and
+        // bounds, the copy writes only leaves' indices.
+        tbb::parallel_invoke([&] { binary_ = measure(tree.nodes); },
+                             [&] {
+                                 // Leaves now name their first pack.
+                                 triangles_ = LeafTriangles(
+                                     mesh, std::span<BvhNode>(tree.nodes), tree.order,
+                                     [](const BvhNode& n) { return std::pair{n.index, n.count}; },  // an inner node counts 0
+                                     [](BvhNode& n, std::uint32_t first_pack) { n.index = first_pack; });
+                                 nodes_ = collapse<W>(tree.nodes);
+                             });
     }
 
     template <class Count>
