@@ -14,7 +14,7 @@ import statistics
 import sys
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -136,15 +136,26 @@ def plot_sections(benchmarks, palette, folder, progress=lambda m: print(m, file=
     start, content = time.monotonic(), {}
     try:
         workers = min(len(plots.ALL), os.cpu_count() or 1)
-        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
+        # A signal raised inside the pool's own code could leave it holding a
+        # lock its shutdown waits for (a hang seen in CI): it is checked here
+        # between waits, and the plots not yet begun are cancelled.
+        with interrupt.deferred(), ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
             # Last first: the page's last plots (total time over N rays, the
             # speed-accuracy front) are its costliest to draw, so the pool
             # finishes them while the cheap ones fill the other cores.
             futures = {pool.submit(_draw, i): i for i in reversed(range(len(plots.ALL)))}
-            for done, future in enumerate(as_completed(futures), 1):
-                content[futures[future]] = future.result()
-                progress(f"[reports] {done}/{len(plots.ALL)} plots ({plots.ALL[futures[future]].id}), "
-                         f"{time.monotonic() - start:.1f} s")
+            pending = set(futures)
+            try:
+                while pending:
+                    finished, pending = wait(pending, timeout=0.1, return_when=FIRST_COMPLETED)
+                    for future in finished:
+                        content[futures[future]] = future.result()
+                        progress(f"[reports] {len(content)}/{len(plots.ALL)} plots "
+                                 f"({plots.ALL[futures[future]].id}), {time.monotonic() - start:.1f} s")
+                    interrupt.check()
+            except BaseException:
+                pool.shutdown(cancel_futures=True)
+                raise
     finally:
         _DRAWING = None
     return [(p.id, p.title, content[i]) for i, p in enumerate(plots.ALL)]

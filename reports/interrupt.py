@@ -4,13 +4,17 @@ it cannot propagate (a finaliser, a callback: "Exception ignored in ..."), and
 a command that went on from there would put its output in place after the
 user asked it to stop; so every step that replaces what the user had first
 calls check(), and the process, once its command returns, still ends by the
-signal."""
+signal. Inside deferred(), a signal is only recorded: for a loop over code
+that an exception at any instruction could leave holding a lock (a process
+pool's), which polls check() instead."""
 
 from __future__ import annotations
 
+import contextlib
 import signal
 
 _received: int | None = None
+_deferring = 0
 
 
 class Signalled(BaseException):
@@ -30,7 +34,20 @@ def _raise(signum: int):
 def _handler(signum, _frame):
     global _received
     _received = signum
-    _raise(signum)
+    if not _deferring:
+        _raise(signum)
+
+
+@contextlib.contextmanager
+def deferred():
+    """Signals inside the block are recorded, and raised by the block's next
+    check()."""
+    global _deferring
+    _deferring += 1
+    try:
+        yield
+    finally:
+        _deferring -= 1
 
 
 def install():
