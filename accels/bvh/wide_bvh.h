@@ -128,15 +128,15 @@ public:
         // The tree's measures, a serial walk, beside the parallel copy of the
         // leaves: the walk reads inner nodes' indices and leaves' counts and
         // bounds, the copy writes only leaves' indices.
-        tbb::parallel_invoke([&] { binary_ = measure(tree.nodes); },
-                             [&] {
-                                 // Leaves now name their first pack.
-                                 triangles_ = LeafTriangles(
-                                     mesh, std::span<BvhNode>(tree.nodes), tree.order,
-                                     [](const BvhNode& n) { return std::pair{n.index, n.count}; },  // an inner node counts 0
-                                     [](BvhNode& n, std::uint32_t first_pack) { n.index = first_pack; });
-                                 nodes_ = collapse<W>(tree.nodes);
-                             });
+        const auto leaves_and_nodes = [&] {
+            // Leaves now name their first pack.
+            triangles_ = LeafTriangles(
+                mesh, std::span<BvhNode>(tree.nodes), tree.order,
+                [](const BvhNode& n) { return std::pair{n.index, n.count}; },  // an inner node counts 0
+                [](BvhNode& n, std::uint32_t first_pack) { n.index = first_pack; });
+            nodes_ = collapse<W>(tree.nodes);
+        };
+        tbb::parallel_invoke([&] { binary_ = measure(tree.nodes); }, leaves_and_nodes);
     }
 
     template <class Count>

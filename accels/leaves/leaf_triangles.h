@@ -104,7 +104,9 @@ public:
         : triangles_(ids.size()) {
         constexpr std::size_t chunk = 4096;
         const std::size_t chunks = (nodes.size() + chunk - 1) / chunk;
-        const auto chunk_nodes = [&](std::size_t c) { return nodes.subspan(c * chunk, std::min(chunk, nodes.size() - c * chunk)); };
+        const auto chunk_nodes = [&](std::size_t c) {
+            return nodes.subspan(c * chunk, std::min(chunk, nodes.size() - c * chunk));
+        };
         std::vector<std::size_t> first_pack(chunks + 1, 0);
         tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
             for (const Node& n : chunk_nodes(c)) first_pack[c + 1] += packs_for(run(n).second);
@@ -148,8 +150,10 @@ private:
     void copy_leaf(const Mesh& mesh, std::span<const std::uint32_t> leaf, std::uint32_t first_pack) {
         for (std::uint32_t p = 0; p < packs_for(std::uint32_t(leaf.size())); ++p)
             packs_[first_pack + p] = TrianglePack::padding();
-        for (std::size_t i = 0; i < leaf.size(); ++i)
-            packs_[first_pack + i / TrianglePack::size].set(int(i % TrianglePack::size), mesh.triangle(leaf[i]), leaf[i]);
+        for (std::size_t i = 0; i < leaf.size(); ++i) {
+            TrianglePack& pack = packs_[first_pack + i / TrianglePack::size];
+            pack.set(int(i % TrianglePack::size), mesh.triangle(leaf[i]), leaf[i]);
+        }
     }
 
     HugeVector<TrianglePack> packs_;

@@ -25,7 +25,8 @@ inline constexpr CounterInfo steal_fraction{"steal_fraction", "—", "share of t
 inline constexpr CounterInfo rays{"rays", "rays", "rays in the scene's ray set"};
 inline constexpr CounterInfo triangles{"triangles", "triangles", "triangles of the mesh traced"};
 inline constexpr CounterInfo threads{"threads", "threads", "tracing and build threads"};
-inline constexpr CounterInfo trace_threads{"trace_threads", "threads", "threads the traces could run on, the fewest of any pass"};
+inline constexpr CounterInfo trace_threads{"trace_threads", "threads",
+                                           "threads the traces could run on, the fewest of any pass"};
 inline constexpr CounterInfo build_seconds{"build_seconds", "s", "median build time"};
 inline constexpr CounterInfo memory_bytes{"memory_bytes", "bytes", "structure_bytes + geometry_bytes"};
 inline constexpr CounterInfo structure_bytes{"structure_bytes", "bytes", "the structure alone"};
