@@ -123,7 +123,8 @@ HugeVector<WideNode<W>> collapse(std::span<const BvhNode> binary) {
 template <class Kernel, int W>
 class WideBvh {
 public:
-    WideBvh(const Mesh& mesh, const Spec& spec) : robust_(bvh_robust(spec)), degenerate_(mesh.degenerate_count()) {
+    WideBvh(const Mesh& mesh, const Spec& spec)
+        : robust_(bvh_robust(spec)), in_flight_(bvh_in_flight(spec)), degenerate_(mesh.degenerate_count()) {
         BuiltTree tree = build_bvh(bvh_split(spec), prim_refs(mesh), bvh_build_params(spec));
         // The tree's measures, a serial walk, beside the parallel copy of the
         // leaves: the walk reads inner nodes' indices and leaves' counts and
@@ -148,6 +149,15 @@ public:
     bool any(const Ray& ray, Count& count) const {
         return BvhQueries::any(*this, robust_, ray, count);
     }
+
+    /// A batch with in_flight() rays stepped in turn (core/in_flight.h).
+    void closest(std::span<const Ray> rays, std::span<Hit> hits) const {
+        BvhQueries::closest(*this, robust_, in_flight_, rays, hits);
+    }
+    void any(std::span<const Ray> rays, std::span<std::uint8_t> occluded) const {
+        BvhQueries::any(*this, robust_, in_flight_, rays, occluded);
+    }
+    int in_flight() const { return in_flight_; }
 
     BuildStats stats() const {
         BuildStats s;
@@ -174,94 +184,119 @@ private:
         float tnear;
     };
 
-    /// Closest hit (the entered children are taken nearest first) or any hit
-    /// (taken unsorted, returning at the first hit). A child entered is
-    /// either taken next or pushed; leaves are tested straight from their
-    /// parent's lane, never visited as nodes.
-    template <bool Robust, bool AnyHit, class Count>
-    bool traverse(const Ray& ray, Hit& best, Count& count) const {
-        if (nodes_.empty()) return false;
-        const SlabRay<W> slab_ray(ray);
-        const Lanes<W> tmin = splat<W>(ray.tmin);
-        const typename Kernel::RayData kernel_ray = Kernel::prepare(ray);
+    /// One ray's traversal: closest hit (the entered children are taken
+    /// nearest first) or any hit (taken unsorted, ending at the first hit).
+    /// A child entered is either taken next (`current`) or pushed; leaves
+    /// are tested straight from their parent's lane, never visited as nodes.
+    template <bool Robust, bool AnyHit>
+    struct Walk {
+        // Inlined, so that a ray walked alone stays in registers.
+        [[gnu::always_inline]] explicit Walk(const Ray& ray)
+            : slab_ray(ray), tmin(splat<W>(ray.tmin)), kernel_ray(Kernel::prepare(ray)), ray_tmin(ray.tmin),
+              ray_tmax(ray.tmax), current{0, 0, ray.tmin} {  // the root is a wide node (collapse)
+            best.t = ray.tmax;
+        }
+        /// Boxes entered up to this distance may hold a hit at best.t.
+        /// Robust: its entry_limit, so a box touching the closest hit (a
+        /// shared vertex on its face, computed an ulp beyond) is still
+        /// entered and an equal-t hit of lower index wins, as in brute force.
+        float limit() const { return Robust ? entry_limit(best.t) : best.t; }
+
+        SlabRay<W> slab_ray;
+        Lanes<W> tmin;
+        typename Kernel::RayData kernel_ray;
+        float ray_tmin, ray_tmax;
+        Hit best;  ///< closest hit so far, searched for in [tmin, best.t]
+        bool found = false;
+        Pending current;  ///< tested at the next step
+        int size = 0;
         // Each wide node pushes at most W - 1 entries above the one it replaces.
         Pending stack[bvh_build::max_tree_depth * (W - 1) + 1];
-        int size = 0;
-        Pending current{0, 0, ray.tmin};  // the root is a wide node (collapse)
-        bool found = false;
-        // Boxes entered up to this distance may hold a hit at best.t. Robust:
-        // its entry_limit, so a box touching the closest hit (a shared vertex
-        // on its face, computed an ulp beyond) is still entered and an equal-t
-        // hit of lower index wins, as in brute force.
-        const auto limit = [&] { return Robust ? entry_limit(best.t) : best.t; };
-        for (;;) {
-            if (current.count != 0) {
-                if constexpr (AnyHit) {
-                    if (triangles_.template any<Kernel>(kernel_ray, current.child, current.count, ray.tmin, ray.tmax,
-                                                        count))
-                        return true;
-                } else {
-                    found |= triangles_.template closest<Kernel>(kernel_ray, current.child, current.count, ray.tmin,
-                                                                 best, count);
-                }
+    };
+
+    bool empty() const { return nodes_.empty(); }
+
+    /// Tests `walk.current`, a node or a leaf, and picks what the walk tests
+    /// next, fetching it; false once the walk is finished. A walk `Alone` on
+    /// its thread also fetches what it may test later (fetch_ahead).
+    template <bool Alone, bool Robust, bool AnyHit, class Count>
+    [[gnu::always_inline]] bool step(Walk<Robust, AnyHit>& walk, Count& count) const {
+        Pending& current = walk.current;
+        Pending* const stack = walk.stack;
+        int& size = walk.size;
+        if (current.count != 0) {
+            if constexpr (AnyHit) {
+                if (triangles_.template any<Kernel>(walk.kernel_ray, current.child, current.count, walk.ray_tmin,
+                                                    walk.ray_tmax, count))
+                    return !(walk.found = true);
             } else {
-                const WideNode<W>& node = nodes_[current.child];
-                count.node();
-                if constexpr (fetch_ahead)
-                    for (int lane = 0; lane < W; ++lane) fetch(node.child[lane], node.count[lane]);
-                Lanes<W> tnear;
-                unsigned entered = lane_mask<W>(slab_test<Robust, W>(slab_ray, node.boxes, tmin, splat<W>(limit()), tnear));
-                if (entered != 0) {
-                    // As Embree does: one child entered is taken at once, of
-                    // two the nearer is taken and the other pushed, and only
-                    // three or more go through a sort.
-                    current = entered_child(node, tnear, entered);
-                    entered &= entered - 1;
-                    if (entered == 0) continue;
-                    Pending other = entered_child(node, tnear, entered);
-                    entered &= entered - 1;
-                    if constexpr (!AnyHit)
-                        if (other.tnear < current.tnear) std::swap(current, other);
-                    if (entered == 0) {
-                        stack[size++] = other;
-                        continue;
-                    }
-                    // The rest pushed by insertion, the nearest on top, which is
-                    // taken next.
-                    const int first = size;
-                    stack[size++] = other;
-                    stack[size++] = current;
-                    for (; entered != 0; entered &= entered - 1) {
-                        const Pending p = entered_child(node, tnear, entered);
-                        int i = size++;
-                        if constexpr (!AnyHit)
-                            for (; i > first && stack[i - 1].tnear < p.tnear; --i) stack[i] = stack[i - 1];
-                        stack[i] = p;
-                    }
-                    current = stack[--size];
-                    continue;
-                }
+                walk.found |= triangles_.template closest<Kernel>(walk.kernel_ray, current.child, current.count,
+                                                                  walk.ray_tmin, walk.best, count);
             }
-            do {
-                if (size == 0) return found;
+        } else {
+            const WideNode<W>& node = nodes_[current.child];
+            count.node();
+            if constexpr (Alone && fetch_ahead)
+                for (int lane = 0; lane < W; ++lane) fetch(node.child[lane], node.count[lane]);
+            Lanes<W> tnear;
+            unsigned entered =
+                lane_mask<W>(slab_test<Robust, W>(walk.slab_ray, node.boxes, walk.tmin, splat<W>(walk.limit()), tnear));
+            if (entered != 0) {
+                // As Embree does: one child entered is taken at once, of
+                // two the nearer is taken and the other pushed, and only
+                // three or more go through a sort.
+                current = entered_child<Alone>(node, tnear, entered);
+                entered &= entered - 1;
+                if (entered == 0) return true;
+                Pending other = entered_child<Alone>(node, tnear, entered);
+                entered &= entered - 1;
+                if constexpr (!AnyHit)
+                    if (other.tnear < current.tnear) std::swap(current, other);
+                if (entered == 0) {
+                    stack[size++] = other;
+                    return true;
+                }
+                // The rest pushed by insertion, the nearest on top, which is
+                // taken next.
+                const int first = size;
+                stack[size++] = other;
+                stack[size++] = current;
+                for (; entered != 0; entered &= entered - 1) {
+                    const Pending p = entered_child<Alone>(node, tnear, entered);
+                    int i = size++;
+                    if constexpr (!AnyHit)
+                        for (; i > first && stack[i - 1].tnear < p.tnear; --i) stack[i] = stack[i - 1];
+                    stack[i] = p;
+                }
                 current = stack[--size];
-            } while (current.tnear > limit());
+                return true;
+            }
         }
+        do {
+            if (size == 0) return false;
+            current = stack[--size];
+        } while (current.tnear > walk.limit());
+        // Alone, it was fetched when entered, and is likely still cached.
+        if constexpr (!Alone) fetch(current.child, current.count);
+        return true;
     }
 
-    /// The traversal is bound by memory latency. A node of 2 or 4 children
-    /// fetches them all (a child node, or a leaf's first pack) before its
-    /// boxes are tested, a step ahead. An 8-wide node fetches a child only
-    /// once entered, while its siblings are sorted: all 8 ahead would be 32
-    /// lines a step, more than it gains (PERFORMANCE.md).
+    /// The traversal is bound by memory latency. Alone, a node of 2 or 4
+    /// children fetches them all (a child node, or a leaf's first pack)
+    /// before its boxes are tested, a step ahead. An 8-wide node fetches a
+    /// child only once entered, while its siblings are sorted: all 8 ahead
+    /// would be 32 lines a step, more than it gains (PERFORMANCE.md). In
+    /// flight, the other rays' steps hide the latency of what is entered, and
+    /// fetching the rest only takes cache from them.
     static constexpr bool fetch_ahead = W <= 4;
 
     /// The child of the lowest lane set in `entered`.
+    template <bool Alone>
     [[gnu::always_inline]] Pending entered_child(const WideNode<W>& node, const Lanes<W>& tnear,
                                                  unsigned entered) const {
         const int lane = std::countr_zero(entered);
         const std::uint32_t child = node.child[lane], count = node.count[lane];
-        if constexpr (!fetch_ahead) fetch(child, count);
+        if constexpr (!(Alone && fetch_ahead)) fetch(child, count);
         return {child, count, tnear[lane]};
     }
     /// A node whole, or a leaf's first pack (and more of the packs or nodes
@@ -287,6 +322,7 @@ private:
     LeafTriangles triangles_;
     TreeMeasures binary_;  ///< of the binary tree it was collapsed from
     bool robust_;
+    int in_flight_;
     std::size_t degenerate_;
 };
 

@@ -19,6 +19,7 @@
 
 #include "accels/bvh/bvh.h"
 #include "accels/bvh/wide_bvh.h"
+#include "accels/core/in_flight.h"
 #include "accels/leaves/leaf_triangles.h"
 #include "accels/spec.h"
 #include "datasets_gen/generators/generator.h"
@@ -165,6 +166,65 @@ INSTANTIATE_TEST_SUITE_P(WideBvh, BvhAgreement,
                                             ::testing::Values("median", "sah-binned"), ::testing::ValuesIn(kernels),
                                             ::testing::Values("4", "8")),
                          agreement_name);
+
+// ---------------------------------------------------------------------------
+// Rays in flight (core/in_flight.h): only the order of the steps changes.
+
+/// Queries begin in order, each takes exactly its own steps and is answered
+/// once, by the slot it began in, and `slots` of them are in flight at once.
+TEST(InFlight, EveryQueryTakesItsOwnStepsAndIsAnsweredOnce) {
+    Random rng(5);
+    const std::size_t n = 300;
+    for (int slots : {1, 2, 3, 8, max_in_flight}) {
+        std::vector<int> steps(n);  // 0: answered when it begins
+        for (int& s : steps) s = rng.uniform() < 0.2 ? 0 : 1 + int(rng.uniform(0, 40));
+        std::vector<int> began(n), taken(n), answered(n);
+        std::size_t in_slot[max_in_flight], next = 0;
+        int live = 0, most_live = 0;
+        in_flight(
+            n, slots,
+            [&](int slot, std::size_t i) {
+                EXPECT_EQ(i, next++);
+                ++began[i];
+                if (steps[i] == 0) return false;
+                in_slot[slot] = i;
+                most_live = std::max(most_live, ++live);
+                return true;
+            },
+            [&](int slot) { return ++taken[in_slot[slot]] < steps[in_slot[slot]]; },
+            [&](int slot, std::size_t i) {
+                EXPECT_EQ(in_slot[slot], i);
+                EXPECT_EQ(taken[i], steps[i]) << "query " << i << " answered before its last step";
+                ++answered[i], --live;
+            });
+        EXPECT_EQ(next, n);
+        EXPECT_EQ(most_live, slots);
+        for (std::size_t i = 0; i < n; ++i) {
+            EXPECT_EQ(began[i], 1) << i;
+            EXPECT_EQ(taken[i], steps[i]) << i;
+            EXPECT_EQ(answered[i], steps[i] == 0 ? 0 : 1) << i;
+        }
+    }
+}
+
+class BvhInFlight : public ::testing::TestWithParam<std::string> {};  // width
+
+TEST_P(BvhInFlight, EveryCountOfRaysInFlightGivesTheAnswersOfOneAtATime) {
+    const Mesh& mesh = test_mesh("sphere");
+    std::vector<Ray> rays = random_rays(mesh, 2000, 23);
+    for (std::size_t i = 0; i < rays.size(); i += 97) rays[i].org.x = NAN;  // untraceable among them
+    for (const char* kernel : {"mt", "wt"})
+        for (const char* robust : {"1", "0"}) {
+            const std::string spec = "bvh:split=sah-binned,width=" + GetParam() + ",kernel=" + kernel + ",robust=" + robust;
+            const Answers alone = answers(*make_accelerator(spec + ",inflight=1", mesh), rays);
+            for (int k : {2, 3, 8, max_in_flight}) {
+                const auto bvh = make_accelerator(spec + ",inflight=" + std::to_string(k), mesh);
+                expect_identical(alone, answers(*bvh, rays), rays, bvh->spec());
+            }
+        }
+}
+
+INSTANTIATE_TEST_SUITE_P(Bvh, BvhInFlight, ::testing::Values("2", "4", "8"));
 
 // ---------------------------------------------------------------------------
 // Edge cases, for every split.
