@@ -1,6 +1,7 @@
 #include "accels/spec.h"
 
 #include "accels/core/excerpt.h"
+#include "accels/core/in_flight.h"
 #include "accels/core/text.h"
 
 #include <sstream>
@@ -24,6 +25,19 @@ ParamInfo kernel_param() {
     param.help += join(described);
     return param;
 }
+
+ParamInfo in_flight_param() {
+    return {"inflight",
+            std::to_string(default_in_flight),
+            "rays each thread walks at once, a node or a leaf each in turn, so that their cache misses overlap; "
+            "1 = one ray after another (the answers are the same)",
+            {},
+            ParamInfo::Number::integer,
+            1,
+            max_in_flight};
+}
+
+int spec_in_flight(const Spec& spec) { return int(spec.get_int("inflight")); }
 
 const std::string& Spec::get(const std::string& key) const {
     for (const auto& [k, v] : values_)

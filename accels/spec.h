@@ -99,4 +99,9 @@ bool spec_watertight(const Spec& spec);
 /// The `kernel=` parameter shared by every in-house structure.
 ParamInfo kernel_param();
 
+/// The `inflight=` parameter of the structures that walk several rays of a
+/// batch at once (core/in_flight.h), and its value.
+ParamInfo in_flight_param();
+int spec_in_flight(const Spec& spec);
+
 }  // namespace raybench

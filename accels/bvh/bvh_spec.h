@@ -3,7 +3,6 @@
 #include <vector>
 
 #include "accels/bvh/builder.h"
-#include "accels/core/in_flight.h"
 #include "accels/kernels/kernel.h"
 #include "accels/spec.h"
 
@@ -23,10 +22,7 @@ inline std::vector<ParamInfo> bvh_params() {
         {"robust", "1", "box test: 1 = robust slabs (Ize 2013 tMax scaling), 0 = plain float slabs", {"0", "1"}},
         {"width", "2", "children per node: 2 = binary BVH, 4 or 8 = wide BVH collapsed from it (SIMD box tests)",
          {"2", "4", "8"}},
-        {"inflight", "8",
-         "rays each thread traverses at once, a node or leaf each in turn, so that their cache misses overlap; "
-         "1 = one ray after another (the answers are the same)",
-         {}, ParamInfo::Number::integer, 1, max_in_flight},
+        in_flight_param(),
     };
 }
 
@@ -40,7 +36,5 @@ inline BuildParams bvh_build_params(const Spec& spec) {
 }
 
 inline bool bvh_robust(const Spec& spec) { return spec.get("robust") == "1"; }
-
-inline int bvh_in_flight(const Spec& spec) { return int(spec.get_int("inflight")); }
 
 }  // namespace raybench

@@ -21,9 +21,9 @@
 
 #include "accels/bvh/builder.h"
 #include "accels/bvh/bvh_spec.h"
-#include "accels/bvh/queries.h"
 #include "accels/bvh/slab_test.h"
 #include "accels/bvh/top_down.h"
+#include "accels/core/in_flight.h"
 #include "accels/core/stats.h"
 #include "accels/leaves/huge_page_allocator.h"
 #include "accels/leaves/leaf_triangles.h"
@@ -124,7 +124,7 @@ template <class Kernel, int W>
 class WideBvh {
 public:
     WideBvh(const Mesh& mesh, const Spec& spec)
-        : robust_(bvh_robust(spec)), in_flight_(bvh_in_flight(spec)), degenerate_(mesh.degenerate_count()) {
+        : robust_(bvh_robust(spec)), in_flight_(spec_in_flight(spec)), degenerate_(mesh.degenerate_count()) {
         BuiltTree tree = build_bvh(bvh_split(spec), prim_refs(mesh), bvh_build_params(spec));
         // The tree's measures, a serial walk, beside the parallel copy of the
         // leaves: the walk reads inner nodes' indices and leaves' counts and
@@ -142,20 +142,26 @@ public:
 
     template <class Count>
     Hit closest(const Ray& ray, Count& count) const {
-        return BvhQueries::closest(*this, robust_, ray, count);
+        return closest_hit(robust_ ? walk_alone<Walk<true, false>>(*this, ray, count).best
+                                   : walk_alone<Walk<false, false>>(*this, ray, count).best);
     }
 
     template <class Count>
     bool any(const Ray& ray, Count& count) const {
-        return BvhQueries::any(*this, robust_, ray, count);
+        return robust_ ? walk_alone<Walk<true, true>>(*this, ray, count).found
+                       : walk_alone<Walk<false, true>>(*this, ray, count).found;
     }
 
-    /// A batch with in_flight() rays stepped in turn (core/in_flight.h).
+    /// A batch with in_flight() rays walked at once (core/in_flight.h). The
+    /// robust or plain box test is chosen once per ray or batch, outside the
+    /// traversal loop.
     void closest(std::span<const Ray> rays, std::span<Hit> hits) const {
-        BvhQueries::closest(*this, robust_, in_flight_, rays, hits);
+        robust_ ? closest_in_flight<Walk<true, false>>(*this, in_flight_, rays, hits)
+                : closest_in_flight<Walk<false, false>>(*this, in_flight_, rays, hits);
     }
     void any(std::span<const Ray> rays, std::span<std::uint8_t> occluded) const {
-        BvhQueries::any(*this, robust_, in_flight_, rays, occluded);
+        robust_ ? any_in_flight<Walk<true, true>>(*this, in_flight_, rays, occluded)
+                : any_in_flight<Walk<false, true>>(*this, in_flight_, rays, occluded);
     }
     int in_flight() const { return in_flight_; }
 
@@ -177,8 +183,8 @@ public:
     std::span<const WideNode<W>> nodes() const { return nodes_; }
     const LeafTriangles& triangles() const { return triangles_; }
 
-private:
-    friend struct BvhQueries;
+    // The traversal, a step at a time (core/in_flight.h).
+
     struct Pending {
         std::uint32_t child, count;  ///< as in WideNode: count > 0 is a leaf
         float tnear;
@@ -191,7 +197,7 @@ private:
     template <bool Robust, bool AnyHit>
     struct Walk {
         // Inlined, so that a ray walked alone stays in registers.
-        [[gnu::always_inline]] explicit Walk(const Ray& ray)
+        [[gnu::always_inline]] Walk(const WideBvh&, const Ray& ray)
             : slab_ray(ray), tmin(splat<W>(ray.tmin)), kernel_ray(Kernel::prepare(ray)), ray_tmin(ray.tmin),
               ray_tmax(ray.tmax), current{0, 0, ray.tmin} {  // the root is a wide node (collapse)
             best.t = ray.tmax;
@@ -281,6 +287,7 @@ private:
         return true;
     }
 
+private:
     /// The traversal is bound by memory latency. Alone, a node of 2 or 4
     /// children fetches them all (a child node, or a leaf's first pack)
     /// before its boxes are tested, a step ahead. An 8-wide node fetches a

@@ -8,12 +8,29 @@
 // 2007, "Improving hash join performance through prefetching", applied to
 // traversal). Every ray takes exactly the steps it would alone: only their
 // order across rays changes, never an answer.
+//
+// A tree walks a ray a step at a time: `Walk(tree, ray)` begins a walk over
+// [ray.tmin, ray.tmax] (its `best`, the closest hit so far, or `found`, an
+// any-hit answer), and `tree.step<Alone>(walk, count)` tests one node or
+// leaf, fetches what the walk tests next and returns false once it is
+// finished (`Alone`: no other ray is in flight on the thread, so the step
+// may also fetch what it will only need later). `tree.empty()` says there is
+// nothing to walk.
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <new>
+#include <span>
+
+#include "accels/core/hit.h"
+#include "accels/core/ray.h"
+#include "accels/core/stats.h"
 
 namespace raybench {
 
-/// The most rays one thread keeps in flight.
-inline constexpr int max_in_flight = 16;
+/// The most rays one thread keeps in flight, and how many by default.
+inline constexpr int max_in_flight = 32;
+inline constexpr int default_in_flight = 16;
 
 /// Answers queries 0..n-1 on the calling thread with up to `slots` (at most
 /// max_in_flight) in flight, each slot stepped once per round:
@@ -23,7 +40,7 @@ inline constexpr int max_in_flight = 16;
 ///                   once it is finished;
 ///   finish(slot, i) writes the answer of query i, finished in `slot`.
 template <class Start, class Step, class Finish>
-void in_flight(std::size_t n, int slots, Start&& start, Step&& step, Finish&& finish) {
+[[gnu::always_inline]] inline void in_flight(std::size_t n, int slots, Start&& start, Step&& step, Finish&& finish) {
     std::size_t query[max_in_flight];
     int live_slot[max_in_flight];  // live_slot[0, live) are the slots in flight
     int live = 0;
@@ -50,6 +67,61 @@ void in_flight(std::size_t n, int slots, Start&& start, Step&& step, Finish&& fi
             }
             ++k;
         }
+}
+
+/// The answer of a closest-hit walk: its best hit, at t = inf if none.
+inline Hit closest_hit(Hit best) {
+    if (!best.found()) best.t = INFINITY;
+    return best;
+}
+
+/// One ray walked alone; the finished walk holds the answer.
+template <class Walk, class Tree, class Count>
+[[gnu::always_inline]] inline Walk walk_alone(const Tree& tree, const Ray& ray, Count& count) {
+    Walk walk(tree, ray);
+    if (!tree.empty())
+        while (tree.template step<true>(walk, count)) {
+        }
+    return walk;
+}
+
+/// Walks every ray of `rays` with `slots` in flight and calls
+/// `answer(i, walk)` as ray i's walk finishes; the walk is null for a ray
+/// with nothing to walk (untraceable, or an empty tree).
+template <class Walk, class Tree, class Answer>
+void walk_in_flight(const Tree& tree, int slots, std::span<const Ray> rays, const Answer& answer) {
+    union Slot {
+        Slot() {}  // each walk is constructed as its ray begins
+        Walk walk;
+    };
+    Slot slot[max_in_flight];
+    NoCounter none;
+    in_flight(
+        rays.size(), slots,
+        [&](int s, std::size_t i) {
+            if (!is_traceable(rays[i]) || tree.empty()) {
+                answer(i, static_cast<const Walk*>(nullptr));
+                return false;
+            }
+            new (&slot[s].walk) Walk(tree, rays[i]);
+            return true;
+        },
+        // Inlined into the loop (GCC's attribute, the one a lambda takes):
+        // as a call, a step traced the 1M sphere 10-15% slower.
+        [&](int s) __attribute__((always_inline)) { return tree.template step<false>(slot[s].walk, none); },
+        [&](int s, std::size_t i) { answer(i, &slot[s].walk); });
+}
+
+template <class Walk, class Tree>
+void closest_in_flight(const Tree& tree, int slots, std::span<const Ray> rays, std::span<Hit> hits) {
+    walk_in_flight<Walk>(tree, slots, rays,
+                         [&](std::size_t i, const Walk* walk) { hits[i] = walk ? closest_hit(walk->best) : Hit{}; });
+}
+
+template <class Walk, class Tree>
+void any_in_flight(const Tree& tree, int slots, std::span<const Ray> rays, std::span<std::uint8_t> occluded) {
+    walk_in_flight<Walk>(tree, slots, rays,
+                         [&](std::size_t i, const Walk* walk) { occluded[i] = walk && walk->found; });
 }
 
 }  // namespace raybench

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "accels/core/aabb.h"
+#include "accels/core/in_flight.h"
 #include "accels/core/mesh.h"
 #include "accels/core/stats.h"
 #include "accels/leaves/huge_page_allocator.h"
@@ -107,10 +108,11 @@ KdTreeData build_kdtree(const Mesh& mesh, const KdBuildParams& params);
 template <class Kernel>
 class KdTree {
 public:
-    KdTree(const Mesh& mesh, const Spec& spec) : KdTree(mesh, kdtree_build_params(spec)) {}
+    KdTree(const Mesh& mesh, const Spec& spec) : KdTree(mesh, kdtree_build_params(spec), spec_in_flight(spec)) {}
     /// Copies each leaf's triangles into packs, as the BVH keeps them
     /// (leaves/leaf_triangles.h), and points the leaf at its first pack.
-    KdTree(const Mesh& mesh, const KdBuildParams& params) : data_(build_kdtree(mesh, params)) {
+    KdTree(const Mesh& mesh, const KdBuildParams& params, int in_flight = default_in_flight)
+        : data_(build_kdtree(mesh, params)), in_flight_(in_flight) {
         leaves_ = LeafTriangles(
             mesh, std::span<KdNode>(data_.nodes.data(), data_.nodes.size()), data_.prims,
             [](const KdNode& n) { return n.is_leaf() ? std::pair{n.offset(), n.count()} : std::pair{0u, 0u}; },
@@ -120,39 +122,36 @@ public:
 
     template <class Count>
     Hit closest(const Ray& ray, Count& count) const {
-        const typename Kernel::RayData kray = Kernel::prepare(ray);
-        Hit best;
-        best.t = ray.tmax;
-        traverse(ray, best.t, count, [&](std::uint32_t first_pack, std::uint32_t n) {
-            leaves_.template closest<Kernel>(kray, first_pack, n, ray.tmin, best, count);
-            return false;
-        });
-        if (!best.found()) best.t = INFINITY;
-        return best;
+        return closest_hit(walk_alone<Walk<false>>(*this, ray, count).best);
     }
 
     template <class Count>
     bool any(const Ray& ray, Count& count) const {
-        const typename Kernel::RayData kray = Kernel::prepare(ray);
-        bool hit = false;
-        traverse(ray, ray.tmax, count, [&](std::uint32_t first_pack, std::uint32_t n) {
-            return hit = leaves_.template any<Kernel>(kray, first_pack, n, ray.tmin, ray.tmax, count);
-        });
-        return hit;
+        return walk_alone<Walk<true>>(*this, ray, count).found;
     }
+
+    /// A batch with in_flight() rays walked at once (core/in_flight.h).
+    void closest(std::span<const Ray> rays, std::span<Hit> hits) const {
+        closest_in_flight<Walk<false>>(*this, in_flight_, rays, hits);
+    }
+    void any(std::span<const Ray> rays, std::span<std::uint8_t> occluded) const {
+        any_in_flight<Walk<true>>(*this, in_flight_, rays, occluded);
+    }
+    int in_flight() const { return in_flight_; }
 
     BuildStats stats() const { return data_.stats; }
     const KdTreeData& data() const { return data_; }
 
-private:
-    /// Visits the leaves the ray crosses in [tmin, tmax] front to back and
-    /// calls `leaf(first_pack, count)` on each until it returns true. A cell whose entry
-    /// distance lies beyond the entry_limit of `tlimit` (the closest hit so
-    /// far) is skipped: nothing in it can be closer. Equal distances are still
-    /// visited, so the lower-index tie rule sees every candidate. Skipped, not
-    /// a stop: a ray lying in a split plane pushes a cell entered where the
-    /// current one is, so the stack is not sorted by entry distance. Only a
-    /// popped cell needs the test: going down, neither its entry nor `tlimit`
+    // The traversal, a step at a time (core/in_flight.h).
+
+    /// One ray's front-to-back walk through the cells it crosses in [tmin,
+    /// tmax], testing the leaves it meets: for the closest hit (a cell
+    /// entered beyond the entry_limit of the closest hit so far is skipped)
+    /// or any hit (ending at the first). Equal distances are still visited,
+    /// so the lower-index tie rule sees every candidate. Skipped, not a stop:
+    /// a ray lying in a split plane pushes a cell entered where the current
+    /// one is, so the stack is not sorted by entry distance. Only a popped
+    /// cell needs the test: going down, neither its entry nor the limit
     /// changes.
     ///
     /// Robust as the BVH's slabs are (Ize 2013): every far end of a cell is
@@ -161,30 +160,64 @@ private:
     /// where two split planes meet (SAH planes lie on vertices) computes the
     /// second plane's distance an ulp before the cell's entry and skips the
     /// one cell that holds the triangle it hits.
-    template <class Count, class Leaf>
-    void traverse(const Ray& ray, const float& tlimit, Count& count, Leaf&& leaf) const {
-        const BoxRay box_ray(ray);
-        float tmin, tmax;
-        if (!slab_intersect<true>(box_ray, data_.bounds, ray.tmin, ray.tmax, tmin, tmax) ||
-            tmin > entry_limit(tlimit))
-            return;
-        const float org[3] = {ray.org.x, ray.org.y, ray.org.z};
-        const float inv_dir[3] = {box_ray.inv_dir.x, box_ray.inv_dir.y, box_ray.inv_dir.z};
-        // The cell the ray is in before t_split comes first: below for a
-        // direction component >= +0, above for <= -0 (the sign of 1/d keeps
-        // the sign of a zero). As a mask, so the choice is two ALU operations
-        // and not a branch on the ray's direction at every node.
-        const std::uint32_t above_first[3] = {box_ray.inv_dir.x < 0 ? ~0u : 0u, box_ray.inv_dir.y < 0 ? ~0u : 0u,
-                                              box_ray.inv_dir.z < 0 ? ~0u : 0u};
-        const KdNode* const nodes = data_.nodes.data();
+    template <bool AnyHit>
+    struct Walk {
+        // Inlined, so that a ray walked alone stays in registers.
+        [[gnu::always_inline]] Walk(const KdTree& tree, const Ray& ray)
+            : kernel_ray(Kernel::prepare(ray)), ray_tmin(ray.tmin) {
+            const BoxRay box_ray(ray);
+            for (int a = 0; a < 3; ++a) {
+                org[a] = ray.org[a];
+                inv_dir[a] = box_ray.inv_dir[a];
+                // The cell the ray is in before t_split comes first: below
+                // for a direction component >= +0, above for <= -0 (the sign
+                // of 1/d keeps the sign of a zero). As a mask, so the choice
+                // is two ALU operations and not a branch on the ray's
+                // direction at every node.
+                above_first[a] = box_ray.inv_dir[a] < 0 ? ~0u : 0u;
+            }
+            best.t = ray.tmax;
+            // The root cell: a ray that misses it has nothing to walk.
+            if (!slab_intersect<true>(box_ray, tree.data_.bounds, ray.tmin, ray.tmax, tmin, tmax) || tmin > limit())
+                index = missed;
+        }
+        /// Cells entered up to this distance may hold a hit at best.t.
+        float limit() const { return entry_limit(best.t); }
 
+        float org[3], inv_dir[3];
+        std::uint32_t above_first[3];
+        typename Kernel::RayData kernel_ray;
+        float ray_tmin;
+        Hit best;  ///< closest hit so far, searched for in [tmin, best.t]; any hit: its t stays tmax
+        bool found = false;
+        std::uint32_t index = 0;  ///< the node tested next, in the cell [tmin, tmax]
+        float tmin, tmax;
+        KdNode leaf = KdNode::leaf(0, 0);  ///< in flight: a leaf reached, tested at the next step (index: leaf_reached)
         struct Todo {
             std::uint32_t node;
             float tmin, tmax;
         };
-        Todo stack[kd_depth_limit + 1];
         int top = 0;
-        std::uint32_t index = 0;
+        Todo stack[kd_depth_limit + 1];
+    };
+
+    bool empty() const { return data_.nodes.empty(); }
+
+    /// Goes down from `walk.index` to the next leaf the ray crosses and
+    /// tests it, and on to the next cell on the stack; false once the walk is
+    /// finished. In flight, a step ends at each leaf reached, its lines
+    /// fetched, and the next step tests it: the other rays' steps hide the
+    /// fetch.
+    template <bool Alone, bool AnyHit, class Count>
+    [[gnu::always_inline]] bool step(Walk<AnyHit>& walk, Count& count) const {
+        if (walk.index == missed) return false;
+        if constexpr (!Alone)
+            if (walk.index == leaf_reached) {
+                if (test_leaf(walk, walk.leaf, count) || !pop(walk)) return false;
+            }
+        const KdNode* const nodes = data_.nodes.data();
+        std::uint32_t& index = walk.index;
+        float &tmin = walk.tmin, &tmax = walk.tmax;
         for (;;) {
             const KdNode node = nodes[index];
             count.node();
@@ -195,7 +228,7 @@ private:
                 // interval (the NaN-ignoring min/max below). t_split is where
                 // the second cell starts and, scaled, where the first one ends.
                 const int a = node.axis();
-                const float t_split = (node.split() - org[a]) * inv_dir[a];
+                const float t_split = (node.split() - walk.org[a]) * walk.inv_dir[a];
                 const float t_split_far = t_split * robust_scale;
                 const std::uint32_t below = node.below_child(index), above = node.above_child();
                 // The next node (the below child, or the above one when below
@@ -208,15 +241,15 @@ private:
                 const KdNode next = nodes[index + 1];
                 prefetch_line(nodes + above);
                 prefetch_line(nodes + (next.above_child() & (std::uint32_t(next.is_leaf()) - 1u)));
-                const std::uint32_t swap = (below ^ above) & above_first[a];
+                const std::uint32_t swap = (below ^ above) & walk.above_first[a];
                 const std::uint32_t first = below ^ swap, second = above ^ swap;
                 if (t_split > tmax) {
                     index = first;
                 } else if (t_split_far < tmin) {
                     index = second;
                 } else {
-                    stack[top] = {second, max_ignoring_nan(tmin, t_split), tmax};
-                    top += second != KdNode::none;
+                    walk.stack[walk.top] = {second, max_ignoring_nan(tmin, t_split), tmax};
+                    walk.top += second != KdNode::none;
                     tmax = min_ignoring_nan(tmax, t_split_far);
                     index = first;
                 }
@@ -225,16 +258,48 @@ private:
                 // All of a leaf's lines at once: they then arrive in
                 // parallel, not one miss after another as the test walks them.
                 prefetch_lines(leaves_.pack(node.offset()), packs_for(node.count()) * sizeof(TrianglePack));
-                if (leaf(node.offset(), node.count())) return;
+                if constexpr (!Alone) {
+                    walk.leaf = node;
+                    index = leaf_reached;
+                    return true;
+                }
+                if (test_leaf(walk, node, count)) return false;
             }
-            do {
-                if (top == 0) return;
-                --top;
-                index = stack[top].node;
-                tmin = stack[top].tmin;
-                tmax = stack[top].tmax;
-            } while (tmin > entry_limit(tlimit));
+            if (!pop(walk)) return false;
         }
+    }
+
+private:
+    /// `Walk::index` of a walk in flight whose next step tests `Walk::leaf`,
+    /// and of a ray that misses the root cell (no node has either index:
+    /// they are below 2^30, and `none` is the root's).
+    static constexpr std::uint32_t leaf_reached = ~0u, missed = ~0u - 1;
+    static_assert(KdNode::max_index < missed);
+
+    /// Tests a leaf; true if the walk is over (an any-hit walk's hit).
+    template <bool AnyHit, class Count>
+    [[gnu::always_inline]] bool test_leaf(Walk<AnyHit>& walk, const KdNode& leaf, Count& count) const {
+        if constexpr (AnyHit)
+            return walk.found = leaves_.template any<Kernel>(walk.kernel_ray, leaf.offset(), leaf.count(),
+                                                             walk.ray_tmin, walk.best.t, count);
+        else
+            leaves_.template closest<Kernel>(walk.kernel_ray, leaf.offset(), leaf.count(), walk.ray_tmin,
+                                             walk.best, count);
+        return false;
+    }
+
+    /// Takes the next cell from the stack that may still hold a hit; false
+    /// if none is left.
+    template <bool AnyHit>
+    [[gnu::always_inline]] static bool pop(Walk<AnyHit>& walk) {
+        do {
+            if (walk.top == 0) return false;
+            --walk.top;
+            walk.index = walk.stack[walk.top].node;
+            walk.tmin = walk.stack[walk.top].tmin;
+            walk.tmax = walk.stack[walk.top].tmax;
+        } while (walk.tmin > walk.limit());
+        return true;
     }
 
     KdTreeData data_;  ///< leaves point into `leaves_`; `prims` keeps the build's order
@@ -242,6 +307,7 @@ private:
     /// leaves is stored in each, which costs memory but lets a leaf be read
     /// in one run (PERFORMANCE.md).
     LeafTriangles leaves_;
+    int in_flight_;
 };
 
 }  // namespace raybench

@@ -27,6 +27,7 @@ std::vector<ParamInfo> kdtree_params() {
          {}, N::integer, 2, 1024},
         {"sweep", "0", "sah-binned: cells of at most this many triangles try every plane the exact sweep tries", {},
          N::integer, 0, 4096},
+        in_flight_param(),
     };
 }
 

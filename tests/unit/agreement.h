@@ -33,6 +33,22 @@ inline Answers answers(const Accelerator& accel, std::span<const Ray> rays) {
     return a;
 }
 
+/// Same primitive, bit-identical t, u, v; and the same occlusion answer.
+inline void expect_identical(const Answers& expected, const Answers& got, std::span<const Ray> rays,
+                             const std::string& what) {
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < rays.size() && wrong < 10; ++i) {
+        const Hit &e = expected.closest[i], &g = got.closest[i];
+        const bool same = e.prim == g.prim && (!e.found() || (e.t == g.t && e.u == g.u && e.v == g.v));
+        if (!same || expected.any[i] != got.any[i]) {
+            ++wrong;
+            ADD_FAILURE() << what << " ray " << i << ": expected prim " << e.prim << " t " << e.t << " occluded "
+                          << int(expected.any[i]) << ", got prim " << g.prim << " t " << g.t << " occluded "
+                          << int(got.any[i]);
+        }
+    }
+}
+
 /// Brute force's answers with `kernel` (the reference when it is mt64).
 inline Answers brute_answers(const Mesh& mesh, std::span<const Ray> rays, const std::string& kernel) {
     return answers(*make_accelerator("brute:kernel=" + kernel, mesh), rays);

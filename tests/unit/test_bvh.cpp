@@ -90,21 +90,6 @@ const Mesh& test_mesh(const std::string& name) {
     return cache.emplace(name, std::move(m)).first->second;
 }
 
-/// Same primitive, bit-identical t, u, v; and the same occlusion answer.
-void expect_identical(const Answers& expected, const Answers& got, std::span<const Ray> rays, const std::string& what) {
-    std::size_t wrong = 0;
-    for (std::size_t i = 0; i < rays.size() && wrong < 10; ++i) {
-        const Hit &e = expected.closest[i], &g = got.closest[i];
-        const bool same = e.prim == g.prim && (!e.found() || (e.t == g.t && e.u == g.u && e.v == g.v));
-        if (!same || expected.any[i] != got.any[i]) {
-            ++wrong;
-            ADD_FAILURE() << what << " ray " << i << ": expected prim " << e.prim << " t " << e.t << " occluded "
-                          << int(expected.any[i]) << ", got prim " << g.prim << " t " << g.t << " occluded "
-                          << int(got.any[i]);
-        }
-    }
-}
-
 // ---------------------------------------------------------------------------
 // Agreement with brute force on random rays.
 
@@ -175,7 +160,7 @@ INSTANTIATE_TEST_SUITE_P(WideBvh, BvhAgreement,
 TEST(InFlight, EveryQueryTakesItsOwnStepsAndIsAnsweredOnce) {
     Random rng(5);
     const std::size_t n = 300;
-    for (int slots : {1, 2, 3, 8, max_in_flight}) {
+    for (int slots : {1, 2, 3, default_in_flight, max_in_flight}) {
         std::vector<int> steps(n);  // 0: answered when it begins
         for (int& s : steps) s = rng.uniform() < 0.2 ? 0 : 1 + int(rng.uniform(0, 40));
         std::vector<int> began(n), taken(n), answered(n);
@@ -217,7 +202,7 @@ TEST_P(BvhInFlight, EveryCountOfRaysInFlightGivesTheAnswersOfOneAtATime) {
         for (const char* robust : {"1", "0"}) {
             const std::string spec = "bvh:split=sah-binned,width=" + GetParam() + ",kernel=" + kernel + ",robust=" + robust;
             const Answers alone = answers(*make_accelerator(spec + ",inflight=1", mesh), rays);
-            for (int k : {2, 3, 8, max_in_flight}) {
+            for (int k : {2, 3, default_in_flight, max_in_flight}) {
                 const auto bvh = make_accelerator(spec + ",inflight=" + std::to_string(k), mesh);
                 expect_identical(alone, answers(*bvh, rays), rays, bvh->spec());
             }

@@ -11,6 +11,7 @@
 #include <limits>
 #include <numeric>
 
+#include "accels/core/in_flight.h"
 #include "accels/kdtree/kdtree.h"
 #include "accels/kdtree/median_of_medians.h"
 #include "accels/traced.h"
@@ -133,6 +134,22 @@ TEST(KdTree, EverySplitAndKernelAgreesWithBruteForce) {
                 EXPECT_LE(any_disagreements(tree.any, reference.any).size(), rays.size() / 100);
             }
         }
+    }
+}
+
+/// Rays in flight (core/in_flight.h) change only the order of the steps.
+TEST(KdTree, EveryCountOfRaysInFlightGivesTheAnswersOfOneAtATime) {
+    for (const NamedMesh& m : test_meshes()) {
+        std::vector<Ray> rays = test_rays(m.mesh, 1500, 29);
+        for (std::size_t i = 0; i < rays.size(); i += 97) rays[i].org.x = NAN;  // untraceable among them
+        for (const char* split : {"spatial", "sah", "sah-binned"})
+            for (const char* kernel : {"mt", "wt"}) {
+                const Answers alone = answers(*make_accelerator(kd_spec(split, kernel) + ",inflight=1", m.mesh), rays);
+                for (int k : {2, 3, default_in_flight, max_in_flight}) {
+                    const auto kd = make_accelerator(kd_spec(split, kernel) + ",inflight=" + std::to_string(k), m.mesh);
+                    expect_identical(alone, answers(*kd, rays), rays, m.name + " " + kd->spec());
+                }
+            }
     }
 }
 
