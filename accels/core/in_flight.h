@@ -3,11 +3,12 @@
 // tree waits on one cache miss after another: each node's address is known
 // only once its parent is tested. Stepping K rays in turn, one node or leaf
 // each, lets a step's fetch of its next node run while the other K - 1 rays
-// step, so K misses overlap where one ray alone would wait on each in turn
-// (the memory-level parallelism of interleaved lookups, as in Chen et al.
-// 2007, "Improving hash join performance through prefetching", applied to
-// traversal). Every ray takes exactly the steps it would alone: only their
-// order across rays changes, never an answer.
+// step, so K misses overlap where one ray alone would wait on each in turn.
+// A slot whose ray finishes takes the batch's next ray at once, so K stay in
+// flight (Kocberber et al. 2015, "Asynchronous Memory Access Chaining", for
+// pointer-chasing lookups, applied here to traversal). Every ray takes
+// exactly the steps it would alone: only their order across rays changes,
+// never an answer.
 //
 // A tree walks a ray a step at a time: `Walk(tree, ray)` begins a walk over
 // [ray.tmin, ray.tmax] (its `best`, the closest hit so far, or `found`, an
