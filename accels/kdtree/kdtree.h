@@ -203,11 +203,11 @@ public:
 
     bool empty() const { return data_.nodes.empty(); }
 
-    /// Goes down from `walk.index` to the next leaf the ray crosses and
-    /// tests it, and on to the next cell on the stack; false once the walk is
-    /// finished. In flight, a step ends at each leaf reached, its lines
-    /// fetched, and the next step tests it: the other rays' steps hide the
-    /// fetch.
+    /// Goes down from `walk.index` to each leaf the ray crosses, tests it
+    /// and takes the next cell from the stack, until the walk is finished
+    /// (false): alone, one step is the whole walk. In flight, a step ends at
+    /// each leaf reached, its lines fetched, and the next step tests it: the
+    /// other rays' steps hide the fetch.
     template <bool Alone, bool AnyHit, class Count>
     [[gnu::always_inline]] bool step(Walk<AnyHit>& walk, Count& count) const {
         if (walk.index == missed) return false;
