@@ -29,8 +29,9 @@ ParamInfo kernel_param() {
 ParamInfo in_flight_param() {
     return {"inflight",
             std::to_string(default_in_flight),
-            "rays each thread walks at once, a node or a leaf each in turn, so that their cache misses overlap; "
-            "1 = one ray after another (the answers are the same)",
+            "rays each thread walks at once, a step each in turn, so that their cache misses overlap: pays for "
+            "incoherent rays through a tree larger than the caches, costs for coherent ones; 1 = one ray after "
+            "another (the answers are the same)",
             {},
             ParamInfo::Number::integer,
             1,

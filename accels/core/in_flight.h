@@ -29,9 +29,12 @@
 
 namespace raybench {
 
-/// The most rays one thread keeps in flight, and how many by default.
+/// The most rays one thread keeps in flight, and how many by default: one,
+/// since walking several pays only where the rays miss the caches one after
+/// another (incoherent rays through a tree larger than the caches) and costs
+/// where they do not (coherent rays lose 15-30%: PERFORMANCE.md).
 inline constexpr int max_in_flight = 32;
-inline constexpr int default_in_flight = 16;
+inline constexpr int default_in_flight = 1;
 
 /// Answers queries 0..n-1 on the calling thread with up to `slots` (at most
 /// max_in_flight) in flight, each slot stepped once per round:

@@ -371,7 +371,7 @@ def test_accuracy_counters_see_the_leaks_of_a_kernel_that_is_not_watertight(cli,
     rows = {b["label"]: b for b in results["benchmarks"] if b["run_type"] == "iteration"}
     assert rows["brute:kernel=mt"]["misses"] > 0
     assert rows["brute:kernel=wt"]["misses"] == 0 and rows["brute:kernel=wt"]["false_hits"] == 0
-    assert rows["bvh:split=sah-binned,bins=16,leaf=4,kernel=mt,robust=1,width=2,inflight=16"]["misses"] > 0
+    assert rows["bvh:split=sah-binned,bins=16,leaf=4,kernel=mt,robust=1,width=2,inflight=1"]["misses"] > 0
 
 
 def google_compare(a, b):

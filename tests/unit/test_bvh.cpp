@@ -160,7 +160,7 @@ INSTANTIATE_TEST_SUITE_P(WideBvh, BvhAgreement,
 TEST(InFlight, EveryQueryTakesItsOwnStepsAndIsAnsweredOnce) {
     Random rng(5);
     const std::size_t n = 300;
-    for (int slots : {1, 2, 3, default_in_flight, max_in_flight}) {
+    for (int slots : {1, 2, 3, 16, max_in_flight}) {
         std::vector<int> steps(n);  // 0: answered when it begins
         for (int& s : steps) s = rng.uniform() < 0.2 ? 0 : 1 + int(rng.uniform(0, 40));
         std::vector<int> began(n), taken(n), answered(n);
@@ -202,7 +202,7 @@ TEST_P(BvhInFlight, EveryCountOfRaysInFlightGivesTheAnswersOfOneAtATime) {
         for (const char* robust : {"1", "0"}) {
             const std::string spec = "bvh:split=sah-binned,width=" + GetParam() + ",kernel=" + kernel + ",robust=" + robust;
             const Answers alone = answers(*make_accelerator(spec + ",inflight=1", mesh), rays);
-            for (int k : {2, 3, default_in_flight, max_in_flight}) {
+            for (int k : {2, 3, 16, max_in_flight}) {
                 const auto bvh = make_accelerator(spec + ",inflight=" + std::to_string(k), mesh);
                 expect_identical(alone, answers(*bvh, rays), rays, bvh->spec());
             }

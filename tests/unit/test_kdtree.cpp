@@ -145,7 +145,7 @@ TEST(KdTree, EveryCountOfRaysInFlightGivesTheAnswersOfOneAtATime) {
         for (const char* split : {"spatial", "sah", "sah-binned"})
             for (const char* kernel : {"mt", "wt"}) {
                 const Answers alone = answers(*make_accelerator(kd_spec(split, kernel) + ",inflight=1", m.mesh), rays);
-                for (int k : {2, 3, default_in_flight, max_in_flight}) {
+                for (int k : {2, 3, 16, max_in_flight}) {
                     const auto kd = make_accelerator(kd_spec(split, kernel) + ",inflight=" + std::to_string(k), m.mesh);
                     expect_identical(alone, answers(*kd, rays), rays, m.name + " " + kd->spec());
                 }
