@@ -32,7 +32,8 @@ namespace raybench {
 /// The most rays one thread keeps in flight, and how many by default: one,
 /// since walking several pays only where the rays miss the caches one after
 /// another (incoherent rays through a tree larger than the caches) and costs
-/// where they do not (coherent rays lose 15-30%: PERFORMANCE.md).
+/// where they do not (the 8-wide BVH loses 8-37% on coherent rays or a tree
+/// that fits the caches: PERFORMANCE.md).
 inline constexpr int max_in_flight = 32;
 inline constexpr int default_in_flight = 1;
 
