@@ -199,7 +199,7 @@ public:
         // Inlined, so that a ray walked alone stays in registers.
         [[gnu::always_inline]] Walk(const WideBvh&, const Ray& ray)
             : slab_ray(ray), tmin(splat<W>(ray.tmin)), kernel_ray(Kernel::prepare(ray)), ray_tmin(ray.tmin),
-              ray_tmax(ray.tmax), current{0, 0, ray.tmin} {  // the root is a wide node (collapse)
+              current{0, 0, ray.tmin} {  // the root is a wide node (collapse)
             best.t = ray.tmax;
         }
         /// Boxes entered up to this distance may hold a hit at best.t.
@@ -211,8 +211,8 @@ public:
         SlabRay<W> slab_ray;
         Lanes<W> tmin;
         typename Kernel::RayData kernel_ray;
-        float ray_tmin, ray_tmax;
-        Hit best;  ///< closest hit so far, searched for in [tmin, best.t]
+        float ray_tmin;
+        Hit best;  ///< closest hit so far, searched for in [tmin, best.t]; any hit: its t stays tmax
         bool found = false;
         Pending current;  ///< tested at the next step
         int size = 0;
@@ -233,7 +233,7 @@ public:
         if (current.count != 0) {
             if constexpr (AnyHit) {
                 if (triangles_.template any<Kernel>(walk.kernel_ray, current.child, current.count, walk.ray_tmin,
-                                                    walk.ray_tmax, count))
+                                                    walk.best.t, count))
                     return !(walk.found = true);
             } else {
                 walk.found |= triangles_.template closest<Kernel>(walk.kernel_ray, current.child, current.count,

@@ -101,10 +101,11 @@ void walk_in_flight(const Tree& tree, int slots, std::span<const Ray> rays, cons
     };
     Slot slot[max_in_flight];
     NoCounter none;
+    const bool empty = tree.empty();
     in_flight(
         rays.size(), slots,
         [&](int s, std::size_t i) {
-            if (!is_traceable(rays[i]) || tree.empty()) {
+            if (empty || !is_traceable(rays[i])) {
                 answer(i, static_cast<const Walk*>(nullptr));
                 return false;
             }

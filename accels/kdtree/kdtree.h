@@ -190,9 +190,10 @@ public:
         float ray_tmin;
         Hit best;  ///< closest hit so far, searched for in [tmin, best.t]; any hit: its t stays tmax
         bool found = false;
-        std::uint32_t index = 0;  ///< the node tested next, in the cell [tmin, tmax]
+        /// The node tested next, in the cell [tmin, tmax]. In flight, a leaf
+        /// is tested at the step after the one that reached it.
+        std::uint32_t index = 0;
         float tmin, tmax;
-        KdNode leaf = KdNode::leaf(0, 0);  ///< in flight: a leaf reached, tested at the next step (index: leaf_reached)
         struct Todo {
             std::uint32_t node;
             float tmin, tmax;
@@ -211,11 +212,10 @@ public:
     template <bool Alone, bool AnyHit, class Count>
     [[gnu::always_inline]] bool step(Walk<AnyHit>& walk, Count& count) const {
         if (walk.index == missed) return false;
-        if constexpr (!Alone)
-            if (walk.index == leaf_reached) {
-                if (test_leaf(walk, walk.leaf, count) || !pop(walk)) return false;
-            }
         const KdNode* const nodes = data_.nodes.data();
+        if constexpr (!Alone)
+            if (const KdNode node = nodes[walk.index]; node.is_leaf())  // reached at the last step, or the root
+                if (test_leaf(walk, node, count) || !pop(walk)) return false;
         std::uint32_t& index = walk.index;
         float &tmin = walk.tmin, &tmax = walk.tmax;
         for (;;) {
@@ -258,11 +258,7 @@ public:
                 // All of a leaf's lines at once: they then arrive in
                 // parallel, not one miss after another as the test walks them.
                 prefetch_lines(leaves_.pack(node.offset()), packs_for(node.count()) * sizeof(TrianglePack));
-                if constexpr (!Alone) {
-                    walk.leaf = node;
-                    index = leaf_reached;
-                    return true;
-                }
+                if constexpr (!Alone) return true;
                 if (test_leaf(walk, node, count)) return false;
             }
             if (!pop(walk)) return false;
@@ -270,10 +266,9 @@ public:
     }
 
 private:
-    /// `Walk::index` of a walk in flight whose next step tests `Walk::leaf`,
-    /// and of a ray that misses the root cell (no node has either index:
-    /// they are below 2^30, and `none` is the root's).
-    static constexpr std::uint32_t leaf_reached = ~0u, missed = ~0u - 1;
+    /// `Walk::index` of a ray that misses the root cell (no node has it:
+    /// indices are below 2^30, and `none` is the root's).
+    static constexpr std::uint32_t missed = ~0u;
     static_assert(KdNode::max_index < missed);
 
     /// Tests a leaf; true if the walk is over (an any-hit walk's hit).
