@@ -79,9 +79,11 @@ public:
             while (first != last && goes_left(*first)) sides[0].add(*first++);
             while (first != last && !goes_left(*(last - 1))) sides[1].add(*--last);
             if (first == last) break;
-            std::swap(*first, *(last - 1));
-            sides[0].add(*first++);
-            sides[1].add(*--last);
+            const bvh_build::PrimRefLanes left(*(last - 1)), right(*first);
+            left.store(*first++);
+            right.store(*--last);
+            sides[0].add(left);
+            sides[1].add(right);
         }
         return bvh_build::Cut{std::uint32_t(first - refs_.data()),
                               std::array{sides[0].node_bounds(), sides[1].node_bounds()}};

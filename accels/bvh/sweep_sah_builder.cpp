@@ -78,8 +78,9 @@ private:
         }
         bvh_build::BoundsInLanes sides[2];
         for (std::uint32_t i = begin; i < end; ++i) {
-            refs_[i] = original_[by_axis[i]];
-            sides[i >= cut].add(refs_[i]);
+            const bvh_build::PrimRefLanes r(original_[by_axis[i]]);
+            r.store(refs_[i]);
+            sides[i >= cut].add(r);
         }
         return {sides[0].node_bounds(), sides[1].node_bounds()};
     }

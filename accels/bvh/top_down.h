@@ -52,16 +52,35 @@ struct NodeBounds {
 /// A box's corner or a centroid in SIMD lanes x, y, z; the fourth lane is 0.
 using Lanes3 = Lanes<4>;
 
-/// The corners of a PrimRef, read as two 4-float loads (the fourth float of
-/// each, hi.x and the id, masked to 0 so no lane ever holds a denormal).
-inline void corners(const PrimRef& r, Lanes3& lo, Lanes3& hi) {
-    static_assert(offsetof(PrimRef, bounds) == 0 && offsetof(PrimRef, id) == 6 * sizeof(float));
-    const LanesOf<4>::bits xyz = {-1, -1, -1, 0};
-    std::memcpy(&lo, &r.bounds.lo.x, sizeof lo);
-    std::memcpy(&hi, &r.bounds.hi.x, sizeof hi);
-    lo = Lanes3(LanesOf<4>::bits(lo) & xyz);
-    hi = Lanes3(LanesOf<4>::bits(hi) & xyz);
-}
+/// A PrimRef in two SIMD registers: its bytes [0, 16) (lo, then hi.x) and
+/// [12, 28) (hi, then the id), two 4-float loads. A partition moves refs
+/// this way and takes their corners from the same registers: a ref read
+/// back from memory just after its two overlapping stores waits for both (a
+/// load spanning two stores is not forwarded), which was a quarter of the
+/// binned SAH's partition.
+struct PrimRefLanes {
+    Lanes3 head, tail;
+
+    explicit PrimRefLanes(const PrimRef& r) {
+        static_assert(sizeof(PrimRef) == 7 * sizeof(float) && offsetof(PrimRef, bounds) == 0 &&
+                      offsetof(PrimRef, id) == 6 * sizeof(float));
+        std::memcpy(&head, &r.bounds.lo.x, sizeof head);
+        std::memcpy(&tail, &r.bounds.hi.x, sizeof tail);
+    }
+    void store(PrimRef& r) const {
+        std::memcpy(&r.bounds.lo.x, &head, sizeof head);
+        std::memcpy(&r.bounds.hi.x, &tail, sizeof tail);
+    }
+    /// The corners, the fourth lane (hi.x, the id) masked to 0 so that no
+    /// lane ever holds a denormal.
+    void corners(Lanes3& lo, Lanes3& hi) const {
+        const LanesOf<4>::bits xyz = {-1, -1, -1, 0};
+        lo = Lanes3(LanesOf<4>::bits(head) & xyz);
+        hi = Lanes3(LanesOf<4>::bits(tail) & xyz);
+    }
+};
+
+inline void corners(const PrimRef& r, Lanes3& lo, Lanes3& hi) { PrimRefLanes(r).corners(lo, hi); }
 
 /// NodeBounds gathered in lanes, with the min and max of AABB::extend
 /// (std::min(current, new)), so the bounds are the scalar ones to the bit.
@@ -69,9 +88,10 @@ struct BoundsInLanes {
     static constexpr float inf = std::numeric_limits<float>::infinity();
     Lanes3 lo = {inf, inf, inf, 0}, hi = {-inf, -inf, -inf, 0}, centroid_lo = lo, centroid_hi = hi;
 
-    void add(const PrimRef& r) {
+    void add(const PrimRef& r) { add(PrimRefLanes(r)); }
+    void add(const PrimRefLanes& r) {
         Lanes3 plo, phi;
-        corners(r, plo, phi);
+        r.corners(plo, phi);
         const Lanes3 c = (plo + phi) * 0.5f;  // PrimRef::centroid
         extend(plo, phi, c, c);
     }
