@@ -245,10 +245,16 @@ private:
             const std::size_t chunks = (refs.size() + chunk - 1) / chunk;
             std::vector<std::array<std::vector<Ref>, 2>> parts(chunks);
             tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t i) {
-                const std::size_t begin = i * chunk;
-                partition_serial(refs.subspan(begin, std::min(chunk, refs.size() - begin)), plane, cell, parts[i][0],
-                                 parts[i][1]);
+                const std::span<const Ref> mine = refs.subspan(i * chunk, std::min(chunk, refs.size() - i * chunk));
+                for (std::vector<Ref>& side : parts[i]) side.reserve(mine.size());  // a side takes each ref once at most
+                partition_serial(mine, plane, cell, parts[i][0], parts[i][1]);
             });
+            // Sized once: grown by doubling, a side of a large cell is copied
+            // again and again, each time into pages the kernel must clear.
+            std::size_t sizes[2] = {0, 0};
+            for (const std::array<std::vector<Ref>, 2>& part : parts) sizes[0] += part[0].size(), sizes[1] += part[1].size();
+            left.reserve(sizes[0]);
+            right.reserve(sizes[1]);
             for (const std::array<std::vector<Ref>, 2>& part : parts) {
                 left.insert(left.end(), part[0].begin(), part[0].end());
                 right.insert(right.end(), part[1].begin(), part[1].end());
