@@ -56,8 +56,7 @@ using Lanes3 = Lanes<4>;
 /// [12, 28) (hi, then the id), two 4-float loads. A partition moves refs
 /// this way and takes their corners from the same registers: a ref read
 /// back from memory just after its two overlapping stores waits for both (a
-/// load spanning two stores is not forwarded), which was a quarter of the
-/// binned SAH's partition.
+/// load spanning two stores is not forwarded; PERFORMANCE.md).
 struct PrimRefLanes {
     Lanes3 head, tail;
 

@@ -246,13 +246,15 @@ private:
             std::vector<std::array<std::vector<Ref>, 2>> parts(chunks);
             tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t i) {
                 const std::span<const Ref> mine = refs.subspan(i * chunk, std::min(chunk, refs.size() - i * chunk));
-                for (std::vector<Ref>& side : parts[i]) side.reserve(mine.size());  // a side takes each ref once at most
+                // A side takes each ref at most once.
+                for (std::vector<Ref>& side : parts[i]) side.reserve(mine.size());
                 partition_serial(mine, plane, cell, parts[i][0], parts[i][1]);
             });
             // Sized once: grown by doubling, a side of a large cell is copied
             // again and again, each time into pages the kernel must clear.
             std::size_t sizes[2] = {0, 0};
-            for (const std::array<std::vector<Ref>, 2>& part : parts) sizes[0] += part[0].size(), sizes[1] += part[1].size();
+            for (const std::array<std::vector<Ref>, 2>& part : parts)
+                for (int side = 0; side < 2; ++side) sizes[side] += part[side].size();
             left.reserve(sizes[0]);
             right.reserve(sizes[1]);
             for (const std::array<std::vector<Ref>, 2>& part : parts) {
