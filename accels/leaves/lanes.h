@@ -40,6 +40,9 @@ template <int W, class Mask>
 #ifdef __AVX__
     if constexpr (W == 8 && !doubles) return unsigned(_mm256_movemask_ps(__m256(m)));
     if constexpr (W == 4 && doubles) return unsigned(_mm256_movemask_pd(__m256d(m)));
+    if constexpr (W == 8 && doubles)  // two AVX registers of four
+        return unsigned(_mm256_movemask_pd(__m256d(__builtin_shufflevector(m, m, 0, 1, 2, 3)))) |
+               unsigned(_mm256_movemask_pd(__m256d(__builtin_shufflevector(m, m, 4, 5, 6, 7)))) << 4;
 #endif
     if constexpr (W == 4 && !doubles) return unsigned(_mm_movemask_ps(__m128(m)));
     unsigned bits = 0;

@@ -38,12 +38,25 @@ inline std::uint32_t packs_for(std::uint32_t triangles) {
     return (triangles + TrianglePack::size - 1) / TrianglePack::size;
 }
 
-/// Every kernel tests a leaf a pack at once, and the SAH builders price
-/// leaves in the same blocks, so the two cannot disagree.
+/// Every kernel tests a leaf a pack (or two) at once, and the SAH builders
+/// price leaves in the same blocks, so the two cannot disagree.
 template <class Kernel>
-inline constexpr bool has_pack_test = requires(const typename Kernel::RayData& r, const TrianglePack& p) {
-    { intersect(r, p, 0.0f, 0.0f) } -> std::same_as<PackHits>;
+inline constexpr bool has_pack_test = requires(const typename Kernel::RayData& r, const TrianglePack* p) {
+    { intersect(r, PackRun<1>{p}, 0.0f, 0.0f) } -> std::same_as<PackHits>;
+    { intersect(r, PackRun<2>{p}, 0.0f, 0.0f) } -> std::same_as<LaneHits<8>>;
 };
+
+/// Calls `test(PackRun)` on the `count` packs from `packs`: two at a time,
+/// then the last one alone (a leaf of five to eight triangles is one test of
+/// eight lanes); stops at the first call that returns true, and returns
+/// whether one did.
+template <class Test>
+[[gnu::always_inline]] inline bool for_pack_runs(const TrianglePack* packs, std::uint32_t count, const Test& test) {
+    const TrianglePack* p = packs;
+    for (const TrianglePack* const end = packs + count; p + 1 < end; p += 2)
+        if (test(PackRun<2>{p})) return true;
+    return count % 2 != 0 && test(PackRun<1>{p});
+}
 static_assert(std::ranges::all_of(kernel_table,
                                   [](const KernelInfo& k) {
                                       return k.leaf_block == std::uint32_t(TrianglePack::size) &&
@@ -59,18 +72,20 @@ bool closest_in_packs(const typename Kernel::RayData& ray, const TrianglePack* p
                       Hit& best, Count& counter) {
     for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
     bool found = false;
-    for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p) {
-        // All lanes are tested against the best.t of the pack's start;
+    for_pack_runs(packs, packs_for(count), [&]<int Packs>(const PackRun<Packs>& run) __attribute__((always_inline)) {
+        // All lanes are tested against the best.t of the run's start;
         // taking them in turn through is_closer then gives what the
         // scalar loop gives (is_closer is a total order on (t, prim)).
-        const PackHits h = intersect(ray, *p, tmin, best.t);
+        const LaneHits<PackRun<Packs>::lanes> h = intersect(ray, run, tmin, best.t);
         for (unsigned m = h.mask; m != 0; m &= m - 1) {
             const int lane = std::countr_zero(m);
-            if (!is_closer(h.t[lane], std::int32_t(p->prim[lane]), best)) continue;
-            best = {h.t[lane], std::int32_t(p->prim[lane]), h.u[lane], h.v[lane]};
+            const std::int32_t prim = std::int32_t(run.prim(lane));
+            if (!is_closer(h.t[lane], prim, best)) continue;
+            best = {h.t[lane], prim, h.u[lane], h.v[lane]};
             found = true;
         }
-    }
+        return false;
+    });
     return found;
 }
 
@@ -79,9 +94,9 @@ template <class Kernel, class Count>
 bool any_in_packs(const typename Kernel::RayData& ray, const TrianglePack* packs, std::uint32_t count, float tmin,
                   float tmax, Count& counter) {
     for (std::uint32_t i = 0; i < count; ++i) counter.triangle();
-    for (const TrianglePack *p = packs, *end = packs + packs_for(count); p != end; ++p)
-        if (intersect(ray, *p, tmin, tmax).mask != 0) return true;
-    return false;
+    return for_pack_runs(packs, packs_for(count), [&](const auto& run) __attribute__((always_inline)) {
+        return intersect(ray, run, tmin, tmax).mask != 0;
+    });
 }
 
 /// The packs of every leaf of a tree, leaf after leaf.

@@ -50,10 +50,32 @@ struct TrianglePack {
     }
 };
 
-/// The lanes' hits: bit i of `mask` says triangle i is hit in [tmin, tmax].
-struct PackHits {
-    TrianglePack::L t, u, v;
+/// W lanes' hits: bit i of `mask` says lane i's triangle is hit in [tmin, tmax].
+template <int W>
+struct LaneHits {
+    Lanes<W> t, u, v;
     unsigned mask;
+};
+using PackHits = LaneHits<TrianglePack::size>;
+
+/// `Packs` consecutive packs of a leaf as one run of lanes, for the kernels'
+/// pack tests: two packs are tested in one pass of eight lanes (eight floats
+/// fill an AVX register), with the arithmetic and the branches of one.
+template <int Packs>
+struct PackRun {
+    static_assert(Packs == 1 || Packs == 2);
+    static constexpr int lanes = Packs * TrianglePack::size;
+    const TrianglePack* first;
+
+    /// Axis `axis` of vertex `k` of every lane.
+    Lanes<lanes> vertex(int k, int axis) const {
+        if constexpr (Packs == 1)
+            return first->vertex[k][axis];
+        else
+            return __builtin_shufflevector(first[0].vertex[k][axis], first[1].vertex[k][axis], 0, 1, 2, 3, 4, 5, 6, 7);
+    }
+    Triangle triangle(int lane) const { return first[lane / TrianglePack::size].triangle(lane % TrianglePack::size); }
+    std::uint32_t prim(int lane) const { return first[lane / TrianglePack::size].prim[lane % TrianglePack::size]; }
 };
 
 }  // namespace raybench

@@ -671,27 +671,39 @@ TEST(BvhSah, CostOfTwoLeavesInClosedForm) {
 /// comparison of the agreement tests would.
 bool same_bits(float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b); }
 
-/// Tests `ray` against `packs` (in [tmin, tmax]) and each of their lanes'
-/// triangles through the scalar Kernel: the same hits and the same t, u, v bit
+/// Tests `ray` against the lanes of `run` (in [tmin, tmax]) and each lane's
+/// triangle through the scalar Kernel: the same hits and the same t, u, v bit
 /// for bit, padding lanes included. Returns the number of lanes hit.
+template <class Kernel, int Packs>
+std::size_t expect_run_matches_scalar(const typename Kernel::RayData& r, const PackRun<Packs>& run, float tmin,
+                                      float tmax, const std::string& where) {
+    const LaneHits<PackRun<Packs>::lanes> lanes = intersect(r, run, tmin, tmax);
+    std::size_t hits = 0;
+    for (int lane = 0; lane < PackRun<Packs>::lanes; ++lane) {
+        TriangleHit h{};
+        const bool scalar = Kernel::intersect(r, run.triangle(lane), tmin, tmax, h);
+        EXPECT_EQ(bool(lanes.mask >> lane & 1), scalar) << where << " lane " << lane;
+        if (!scalar) continue;
+        ++hits;
+        EXPECT_TRUE(same_bits(lanes.t[lane], h.t) && same_bits(lanes.u[lane], h.u) && same_bits(lanes.v[lane], h.v))
+            << where << " lane " << lane << ": t " << lanes.t[lane] << " vs " << h.t;
+    }
+    return hits;
+}
+
+/// expect_run_matches_scalar on each of `packs` alone and on each two in a
+/// row (the leaf loops test two at once); returns the lanes hit alone.
 template <class Kernel>
 std::size_t expect_lanes_match_scalar(const Ray& ray, std::span<const TrianglePack> packs, float tmin, float tmax,
                                       const std::string& where) {
     const auto r = Kernel::prepare(ray);
     std::size_t hits = 0;
-    for (std::size_t k = 0; k < packs.size(); ++k) {
-        const PackHits lanes = intersect(r, packs[k], tmin, tmax);
-        for (int lane = 0; lane < TrianglePack::size; ++lane) {
-            TriangleHit h{};
-            const bool scalar = Kernel::intersect(r, packs[k].triangle(lane), tmin, tmax, h);
-            EXPECT_EQ(bool(lanes.mask >> lane & 1), scalar) << where << " pack " << k << " lane " << lane;
-            if (!scalar) continue;
-            ++hits;
-            EXPECT_TRUE(same_bits(lanes.t[lane], h.t) && same_bits(lanes.u[lane], h.u) &&
-                        same_bits(lanes.v[lane], h.v))
-                << where << " pack " << k << " lane " << lane << ": t " << lanes.t[lane] << " vs " << h.t;
-        }
-    }
+    for (std::size_t k = 0; k < packs.size(); ++k)
+        hits += expect_run_matches_scalar<Kernel>(r, PackRun<1>{&packs[k]}, tmin, tmax,
+                                                  where + " pack " + std::to_string(k));
+    for (std::size_t k = 0; k + 1 < packs.size(); ++k)
+        expect_run_matches_scalar<Kernel>(r, PackRun<2>{&packs[k]}, tmin, tmax,
+                                          where + " packs " + std::to_string(k) + "-" + std::to_string(k + 1));
     return hits;
 }
 
@@ -722,7 +734,7 @@ TYPED_TEST(TrianglePackLanes, MatchTheScalarKernelBitForBit) {
     };
     std::size_t hits = 0, tested = 0;
     for (int round = 0; round < 3000; ++round) {
-        Triangle tris[TrianglePack::size];
+        Triangle tris[2 * TrianglePack::size];  // two packs: alone and as a pair
         for (Triangle& t : tris) {
             const double scale = std::pow(10.0, rng.uniform(-3, 3));
             t = {point(scale), point(scale), point(scale)};
@@ -731,7 +743,7 @@ TYPED_TEST(TrianglePackLanes, MatchTheScalarKernelBitForBit) {
             if (kind == 1) t.p2 = t.p0 + (t.p1 - t.p0) * 2.0f;        // collinear (exactly, for most)
             if (kind == 2) t.p2 = t.p1 + Vec3f{1e-6f, 0, 0} * float(scale);  // sliver
         }
-        const Triangle& target = tris[int(rng.uniform(0, TrianglePack::size))];
+        const Triangle& target = tris[int(rng.uniform(0, std::size(tris)))];
         const double w1 = rng.uniform(), w2 = rng.uniform() * (1 - w1);
         const int aim = int(rng.uniform(0, 4));
         const Vec3f at = aim == 0   ? target.p1                                         // a vertex
@@ -745,12 +757,12 @@ TYPED_TEST(TrianglePackLanes, MatchTheScalarKernelBitForBit) {
         for (int window = 0; window < 2; ++window) {
             const float tmin = window ? float(rng.uniform(0, 1)) : 0.0f, tmax = window ? 1.0f : INFINITY;
             hits += expect_lanes_match_scalar<TypeParam>(ray, pack, tmin, tmax, "round " + std::to_string(round));
-            tested += TrianglePack::size;
+            tested += std::size(tris);
         }
         if (::testing::Test::HasFailure()) return;
     }
-    // One lane in four is aimed at: a good share of the tests must be hits.
-    EXPECT_GT(hits, tested / 20);
+    // One lane in eight is aimed at: a good share of the tests must be hits.
+    EXPECT_GT(hits, tested / 40);
 }
 
 /// The watertight kernel's edge functions of `t` for `ray`, in float and
