@@ -24,16 +24,6 @@
 
 namespace raybench {
 
-/// The `count` triangles of a leaf, from its first pack, one by one (as the
-/// tests see them).
-struct PackedTriangles {
-    const TrianglePack* packs;
-    std::uint32_t count;
-
-    Triangle triangle(std::uint32_t i) const { return packs[i / TrianglePack::size].triangle(int(i % TrianglePack::size)); }
-    std::uint32_t prim(std::uint32_t i) const { return packs[i / TrianglePack::size].prim[i % TrianglePack::size]; }
-};
-
 inline std::uint32_t packs_for(std::uint32_t triangles) {
     return (triangles + TrianglePack::size - 1) / TrianglePack::size;
 }

@@ -58,6 +58,18 @@ struct LaneHits {
 };
 using PackHits = LaneHits<TrianglePack::size>;
 
+/// The `count` triangles of a leaf, from its first pack, one by one (as the
+/// tests and the kernels' exact decisions see them).
+struct PackedTriangles {
+    const TrianglePack* packs;
+    std::uint32_t count;
+
+    Triangle triangle(std::uint32_t i) const {
+        return packs[i / TrianglePack::size].triangle(int(i % TrianglePack::size));
+    }
+    std::uint32_t prim(std::uint32_t i) const { return packs[i / TrianglePack::size].prim[i % TrianglePack::size]; }
+};
+
 /// `Packs` consecutive packs of a leaf as one run of lanes, for the kernels'
 /// pack tests: two packs are tested in one pass of eight lanes (eight floats
 /// fill an AVX register), with the arithmetic and the branches of one.
@@ -74,8 +86,11 @@ struct PackRun {
         else
             return __builtin_shufflevector(first[0].vertex[k][axis], first[1].vertex[k][axis], 0, 1, 2, 3, 4, 5, 6, 7);
     }
-    Triangle triangle(int lane) const { return first[lane / TrianglePack::size].triangle(lane % TrianglePack::size); }
-    std::uint32_t prim(int lane) const { return first[lane / TrianglePack::size].prim[lane % TrianglePack::size]; }
+    Triangle triangle(int lane) const { return triangles().triangle(std::uint32_t(lane)); }
+    std::uint32_t prim(int lane) const { return triangles().prim(std::uint32_t(lane)); }
+
+private:
+    PackedTriangles triangles() const { return {first, lanes}; }
 };
 
 }  // namespace raybench
